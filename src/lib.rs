@@ -1,0 +1,24 @@
+//! tubepump: valveless (Liebau) pumping in an open elastic tube immersed in a
+//! viscous fluid, by the volume-conserved immersed boundary method
+//! (`shared/METHOD.md` is the spec; section numbers below refer to it).
+//!
+//! The core (scene to simulation) knows nothing of FMI; `model` binds it to the
+//! variable table of `modelDescription/modelDescription.xml` and `fmi` exports
+//! the FMI 2.0 co-simulation C ABI.
+
+pub mod delta;
+pub mod diagnostics;
+pub mod error;
+pub mod fluid;
+pub mod grid;
+pub mod pumping;
+pub mod scene;
+pub mod simulation;
+pub mod state;
+pub mod structure;
+
+pub use diagnostics::Diagnostics;
+pub use error::Error;
+pub use scene::Scene;
+pub use simulation::Simulation;
+pub use state::State;
