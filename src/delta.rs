@@ -1,1 +1,160 @@
-//! (being written)
+//! The regularised 4-point delta function, its stencils, spreading and
+//! interpolation (METHOD.md section 2).
+
+use crate::grid::Grid;
+
+/// Peskin's 4-point kernel phi(r), r in units of h.
+#[inline]
+pub fn phi(r: f64) -> f64 {
+    let r = r.abs();
+    if r <= 1.0 {
+        (3.0 - 2.0 * r + (1.0 + 4.0 * r - 4.0 * r * r).sqrt()) / 8.0
+    } else if r <= 2.0 {
+        // both radicands are 2 - (2r - 1)^2 or 2 - (2r - 3)^2 >= 1 on their ranges
+        (5.0 - 2.0 * r - (-7.0 + 12.0 * r - 4.0 * r * r).sqrt()) / 8.0
+    } else {
+        0.0
+    }
+}
+
+/// The 4 x 4 x 4 nodes a point touches and the kernel's weights on them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stencil {
+    /// wrapped node indices in x, y, z
+    pub ix: [u32; 4],
+    pub iy: [u32; 4],
+    pub iz: [u32; 4],
+    /// phi at the offsets, per direction (dimensionless; the product sums to 1)
+    pub wx: [f64; 4],
+    pub wy: [f64; 4],
+    pub wz: [f64; 4],
+}
+
+#[inline]
+fn axis(x: f64, h: f64, n: usize) -> ([u32; 4], [f64; 4]) {
+    let s = x / h;
+    let base = s.floor() as i64 - 1;
+    let mut idx = [0u32; 4];
+    let mut w = [0.0; 4];
+    for q in 0..4 {
+        let node = base + q as i64;
+        idx[q] = Grid::wrap(node, n) as u32;
+        w[q] = phi(s - node as f64);
+    }
+    (idx, w)
+}
+
+impl Stencil {
+    /// The stencil of a point at (unwrapped) position `x`: nodes floor(X/h)-1 .. floor(X/h)+2.
+    #[inline]
+    pub fn at(grid: &Grid, x: &[f64; 3]) -> Stencil {
+        let (ix, wx) = axis(x[0], grid.h, grid.nx);
+        let (iy, wy) = axis(x[1], grid.h, grid.ny);
+        let (iz, wz) = axis(x[2], grid.h, grid.nz);
+        Stencil { ix, iy, iz, wx, wy, wz }
+    }
+}
+
+/// Fills `stencils` with the stencils of `points` (no allocation when sized).
+pub fn compute_stencils(grid: &Grid, points: &[[f64; 3]], stencils: &mut Vec<Stencil>) {
+    stencils.clear();
+    stencils.extend(points.iter().map(|x| Stencil::at(grid, x)));
+}
+
+/// Spreads point forces onto the grid, adding to `f`:
+/// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3).
+pub fn spread_force(grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
+    let inv_h3 = 1.0 / grid.cell_volume();
+    let (ny, nz) = (grid.ny, grid.nz);
+    let [fx, fy, fz] = f;
+    for ((s, fk), &wk) in stencils.iter().zip(force).zip(weight) {
+        let scale = wk * inv_h3;
+        let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
+        for a in 0..4 {
+            for b in 0..4 {
+                let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+                let wab = s.wx[a] * s.wy[b];
+                for c in 0..4 {
+                    let n = row + s.iz[c] as usize;
+                    let w = wab * s.wz[c];
+                    fx[n] += g[0] * w;
+                    fy[n] += g[1] * w;
+                    fz[n] += g[2] * w;
+                }
+            }
+        }
+    }
+}
+
+/// Interpolates the velocity at each point: U_k = sum_x u(x) delta_h(x - X_k) h^3.
+pub fn interpolate_velocity(grid: &Grid, stencils: &[Stencil], u: &[Vec<f64>; 3], out: &mut [[f64; 3]]) {
+    let (ny, nz) = (grid.ny, grid.nz);
+    for (s, o) in stencils.iter().zip(out.iter_mut()) {
+        *o = interpolate_one(ny, nz, s, u);
+    }
+}
+
+#[inline]
+pub fn interpolate_one(ny: usize, nz: usize, s: &Stencil, u: &[Vec<f64>; 3]) -> [f64; 3] {
+    let mut acc = [0.0; 3];
+    for a in 0..4 {
+        for b in 0..4 {
+            let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+            let wab = s.wx[a] * s.wy[b];
+            for c in 0..4 {
+                let n = row + s.iz[c] as usize;
+                let w = wab * s.wz[c];
+                acc[0] += u[0][n] * w;
+                acc[1] += u[1][n] * w;
+                acc[2] += u[2][n] * w;
+            }
+        }
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_sums_to_one_and_has_the_even_odd_property() {
+        for &x in &[0.0, 0.1, 0.37, 0.5, 0.99] {
+            let all: f64 = (-3..=3).map(|m| phi(x - m as f64)).sum();
+            let even: f64 = (-3..=3).filter(|m| m % 2 == 0).map(|m| phi(x - m as f64)).sum();
+            assert!((all - 1.0).abs() < 1e-14, "sum {all}");
+            assert!((even - 0.5).abs() < 1e-14, "even sum {even}");
+        }
+        assert_eq!(phi(2.0), 0.0);
+        assert!((phi(0.5) - (2.0 + 2f64.sqrt()) / 8.0).abs() < 1e-15);
+        assert!((phi(1.5) - (2.0 - 2f64.sqrt()) / 8.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn spread_and_interpolate_are_adjoint() {
+        let grid = Grid::new(8, 8, 16, 0.25);
+        let n = grid.len();
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points: Vec<[f64; 3]> = (0..50).map(|_| [rnd() * 3.0 - 0.5, rnd() * 2.0, rnd() * 5.0 - 1.0]).collect();
+        let force: Vec<[f64; 3]> = (0..50).map(|_| [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]).collect();
+        let weight: Vec<f64> = (0..50).map(|_| 0.01 + rnd() * 0.02).collect();
+        let u: [Vec<f64>; 3] = std::array::from_fn(|_| (0..n).map(|_| rnd() - 0.5).collect());
+        let mut st = Vec::new();
+        compute_stencils(&grid, &points, &mut st);
+        let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
+        spread_force(&grid, &st, &force, &weight, &mut f);
+        let mut uk = vec![[0.0; 3]; 50];
+        interpolate_velocity(&grid, &st, &u, &mut uk);
+        let lhs: f64 = (0..3).map(|c| f[c].iter().zip(&u[c]).map(|(a, b)| a * b).sum::<f64>()).sum::<f64>() * grid.cell_volume();
+        let rhs: f64 = (0..50).map(|k| (0..3).map(|c| force[k][c] * uk[k][c]).sum::<f64>() * weight[k]).sum();
+        assert!((lhs - rhs).abs() <= 1e-13 * lhs.abs().max(1.0), "{lhs} vs {rhs}");
+        // total force is conserved by spreading
+        let total: f64 = f[2].iter().sum::<f64>() * grid.cell_volume();
+        let want: f64 = (0..50).map(|k| force[k][2] * weight[k]).sum();
+        assert!((total - want).abs() < 1e-13);
+    }
+}

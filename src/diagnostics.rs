@@ -50,7 +50,7 @@ pub struct Diagnostics {
     pub cfl: f64,
     /// max over nodes and components of |u_c|, cm/s
     pub max_abs_u: f64,
-    /// sqrt(mean over nodes of |u|^2), cm/s
+    /// sqrt(mean over nodes and the three components of u_c^2), cm/s
     pub u_rms: f64,
     /// mixing index kappa = (S - S0)/(Smax - S0) (paper eq. 3.2), when tracers are on
     pub mixing: Option<f64>,
@@ -66,4 +66,190 @@ pub struct CycleMarks {
     pub last_flux_integral: Vec<f64>,
     pub last_work: f64,
     pub cycle_index: i64,
+}
+
+use crate::grid::Grid;
+use crate::scene::Scene;
+use crate::structure::TubeGeometry;
+
+/// The flux stations: planes across the lumen (METHOD.md section 7).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stations {
+    /// axial positions, cm
+    pub z: Vec<f64>,
+    /// for each station: the two node planes and the weight of the second
+    planes: Vec<(usize, usize, f64)>,
+    /// (offset of the z line (i*Ny + j)*Nz, area a_ij of the cell inside the disc)
+    cells: Vec<(usize, f64)>,
+    /// sum of a_ij, cm^2
+    pub disc_area: f64,
+}
+
+impl Stations {
+    /// Stations at z_s + q L/(n-1), q = 0..n-1 (n = 5: ends, quarters, middle);
+    /// cell areas by S x S sub-cell centres inside (or on) the circle of radius R
+    /// about the fixed initial axis.
+    pub fn new(scene: &Scene, grid: &Grid, g: &TubeGeometry) -> Stations {
+        let n = scene.n_stations;
+        let z: Vec<f64> = (0..n)
+            .map(|q| if n == 1 { g.z_start + 0.5 * g.length } else { g.z_start + q as f64 * g.length / (n - 1) as f64 })
+            .collect();
+        let planes = z
+            .iter()
+            .map(|&zp| {
+                let p = zp / grid.h;
+                let k0 = p.floor();
+                let frac = p - k0;
+                let k0 = Grid::wrap(k0 as i64, grid.nz);
+                if frac < 1e-9 {
+                    (k0, k0, 0.0)
+                } else if frac > 1.0 - 1e-9 {
+                    let k1 = (k0 + 1) % grid.nz;
+                    (k1, k1, 0.0)
+                } else {
+                    (k0, (k0 + 1) % grid.nz, frac)
+                }
+            })
+            .collect();
+        let sub = scene.area_subsamples;
+        let r2 = g.radius * g.radius;
+        let mut cells = Vec::new();
+        let mut disc_area = 0.0;
+        for i in 0..grid.nx {
+            for j in 0..grid.ny {
+                let mut count = 0usize;
+                for p in 0..sub {
+                    let x = (i as f64 - 0.5 + (p as f64 + 0.5) / sub as f64) * grid.h - g.axis[0];
+                    for q in 0..sub {
+                        let y = (j as f64 - 0.5 + (q as f64 + 0.5) / sub as f64) * grid.h - g.axis[1];
+                        if x * x + y * y <= r2 {
+                            count += 1;
+                        }
+                    }
+                }
+                if count > 0 {
+                    let a = count as f64 / (sub * sub) as f64 * grid.h * grid.h;
+                    cells.push((grid.index(i, j, 0), a));
+                    disc_area += a;
+                }
+            }
+        }
+        Stations { z, planes, cells, disc_area }
+    }
+
+    /// Q = sum_ij u_z(i, j, k) a_ij at each station, linear between planes.
+    pub fn flux(&self, uz: &[f64], out: &mut [f64]) {
+        let plane = |k: usize| self.cells.iter().map(|&(at, a)| uz[at + k] * a).sum::<f64>();
+        for (o, &(k0, k1, frac)) in out.iter_mut().zip(&self.planes) {
+            *o = if frac == 0.0 { plane(k0) } else { (1.0 - frac) * plane(k0) + frac * plane(k1) };
+        }
+    }
+}
+
+/// Mean over the ring nearest z_c of R - distance to the fixed axis, cm.
+pub fn wall_displacement(points: &[[f64; 3]], g: &TubeGeometry, ring: usize) -> f64 {
+    let mut sum = 0.0;
+    for k2 in 0..g.m1 {
+        let x = &points[g.index(ring, k2)];
+        let (dx, dy) = (x[0] - g.axis[0], x[1] - g.axis[1]);
+        sum += g.radius - (dx * dx + dy * dy).sqrt();
+    }
+    sum / g.m1 as f64
+}
+
+#[inline]
+fn triple(a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]) -> f64 {
+    a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
+}
+
+/// Volume enclosed by the tube wall (quads split along (k1,k2)-(k1+1,k2+1)) and
+/// fan caps from each end ring's mean point, by the divergence theorem, cm^3.
+pub fn enclosed_volume(points: &[[f64; 3]], g: &TubeGeometry) -> f64 {
+    let (m1, m2) = (g.m1, g.m2);
+    let p = |k1: usize, k2: usize| &points[g.index(k1, k2 % m1)];
+    let mut six_v = 0.0;
+    // outward normals: (theta direction) x (axial direction) points away from the axis
+    for k1 in 0..m2 - 1 {
+        for k2 in 0..m1 {
+            let (p00, p10, p11, p01) = (p(k1, k2), p(k1 + 1, k2), p(k1 + 1, k2 + 1), p(k1, k2 + 1));
+            six_v += triple(p00, p01, p11) + triple(p00, p11, p10);
+        }
+    }
+    let centre = |k1: usize| {
+        let mut c = [0.0; 3];
+        for k2 in 0..m1 {
+            for q in 0..3 {
+                c[q] += p(k1, k2)[q];
+            }
+        }
+        c.map(|v| v / m1 as f64)
+    };
+    let (c0, c1) = (centre(0), centre(m2 - 1));
+    for k2 in 0..m1 {
+        six_v += triple(&c0, p(0, k2 + 1), p(0, k2));
+        six_v += triple(&c1, p(m2 - 1, k2), p(m2 - 1, k2 + 1));
+    }
+    six_v / 6.0
+}
+
+/// Tracers and the Shannon entropy of their distribution over the box's cells
+/// (METHOD.md section 7, paper eq. 3.2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mixing {
+    pub cells: [usize; 3],
+    /// cube side in each direction, cm
+    side: [f64; 3],
+    counts: Vec<u32>,
+    pub s0: f64,
+    pub s_max: f64,
+}
+
+impl Mixing {
+    /// 27 tracers on a 3x3x3 lattice in each cell whose centre has z >= Lz/2.
+    pub fn new(scene: &Scene) -> (Mixing, Vec<[f64; 3]>) {
+        let cells = scene.mixing_cells;
+        let side = [scene.lx / cells[0] as f64, scene.ly / cells[1] as f64, scene.lz / cells[2] as f64];
+        let mut tracers = Vec::new();
+        for ci in 0..cells[0] {
+            for cj in 0..cells[1] {
+                for ck in 0..cells[2] {
+                    if (ck as f64 + 0.5) * side[2] < 0.5 * scene.lz {
+                        continue;
+                    }
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            for c in 0..3 {
+                                tracers.push([
+                                    (ci as f64 + (a as f64 + 0.5) / 3.0) * side[0],
+                                    (cj as f64 + (b as f64 + 0.5) / 3.0) * side[1],
+                                    (ck as f64 + (c as f64 + 0.5) / 3.0) * side[2],
+                                ]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let m = cells[0] * cells[1] * cells[2];
+        let mut mix = Mixing { cells, side, counts: vec![0; m], s0: 0.0, s_max: (m as f64).ln() };
+        mix.s0 = mix.entropy(&tracers);
+        (mix, tracers)
+    }
+
+    /// S = -(1/n) sum_i n_i log(n_i/n) over the cells (tracers are wrapped).
+    pub fn entropy(&mut self, tracers: &[[f64; 3]]) -> f64 {
+        self.counts.iter_mut().for_each(|c| *c = 0);
+        let [cx, cy, cz] = self.cells;
+        for t in tracers {
+            let cell = |q: usize, n: usize| ((t[q] / self.side[q]).floor() as i64).clamp(0, n as i64 - 1) as usize;
+            self.counts[(cell(0, cx) * cy + cell(1, cy)) * cz + cell(2, cz)] += 1;
+        }
+        let n = tracers.len() as f64;
+        -self.counts.iter().filter(|&&c| c > 0).map(|&c| (c as f64) * (c as f64 / n).ln()).sum::<f64>() / n
+    }
+
+    /// kappa = (S - S0)/(Smax - S0).
+    pub fn index(&self, s: f64) -> f64 {
+        (s - self.s0) / (self.s_max - self.s0)
+    }
 }

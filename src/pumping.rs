@@ -1,1 +1,111 @@
-//! (being written)
+//! Targets of the pumping section from the integrated phase (METHOD.md section 5,
+//! paper eqs. 2.13-2.16 reconstructed).
+
+use crate::scene::{PumpingKind, Scene};
+use crate::structure::{Tethers, TubeGeometry};
+use std::f64::consts::PI;
+
+/// A tethered point of the pumping section.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PumpedPoint {
+    /// index into the tethers' arrays (= the point index for the tube)
+    pub tether: u32,
+    /// angle around the axis, rad
+    pub theta: f64,
+    /// initial axial position, cm
+    pub z0: f64,
+    /// spatial factor of A (raised cosine: 1 + cos(2 pi (z0 - z_c)/l_p))
+    pub profile: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pumping {
+    pub kind: PumpingKind,
+    /// tube radius, cm
+    pub radius: f64,
+    pub axis: [f64; 2],
+    /// centre and length of the pumping section, cm
+    pub z_c: f64,
+    pub l_p: f64,
+    /// box length (the literal formula measures in it), cm
+    pub lz: f64,
+    pub points: Vec<PumpedPoint>,
+}
+
+impl Pumping {
+    /// The pumping section of a tube: rings with |z0 - z_c| <= l_p/2 (with a
+    /// 1e-9 L tolerance), z_c = z_s + 0.375 L, l_p = 0.25 L by default.
+    pub fn for_tube(s: &Scene, g: &TubeGeometry) -> Pumping {
+        let z_c = g.z_start + s.pump_center_frac * g.length;
+        let l_p = s.pump_length_frac * g.length;
+        let mut p = Pumping { kind: s.pumping, radius: g.radius, axis: g.axis, z_c, l_p, lz: s.lz, points: Vec::new() };
+        for k1 in 0..g.m2 {
+            let z0 = g.z0(k1);
+            if (z0 - z_c).abs() > 0.5 * l_p + 1e-9 * g.length {
+                continue;
+            }
+            let profile = p.profile(z0);
+            for k2 in 0..g.m1 {
+                p.points.push(PumpedPoint { tether: g.index(k1, k2) as u32, theta: g.theta(k2), z0, profile });
+            }
+        }
+        p
+    }
+
+    /// The spatial factor at z0 (inside the section).
+    pub fn profile(&self, z0: f64) -> f64 {
+        match self.kind {
+            PumpingKind::RaisedCosine | PumpingKind::Off => 1.0 + (2.0 * PI * (z0 - self.z_c) / self.l_p).cos(),
+            // (2.13) as printed, with the box length L_z
+            PumpingKind::Literal => (2.0 * PI * (z0 - 0.375 * self.lz) / (0.25 * self.lz)).cos(),
+        }
+    }
+
+    /// The temporal factor times a/4, at cycle position s = frac(phase).
+    pub fn time_factor(&self, phase: f64, amplitude: f64, duty: f64) -> f64 {
+        let s = phase - phase.floor();
+        if !(0.0..=duty).contains(&s) {
+            return 0.0;
+        }
+        match self.kind {
+            PumpingKind::RaisedCosine => (amplitude / 4.0) * (1.0 - (2.0 * PI * s / duty).cos()),
+            PumpingKind::Literal => (amplitude / 4.0) * (2.0 * PI * s / duty).cos(),
+            PumpingKind::Off => 0.0,
+        }
+    }
+
+    /// Inward displacement A of the target at z_c, cm.
+    pub fn displacement_at_centre(&self, phase: f64, amplitude: f64, duty: f64) -> f64 {
+        self.time_factor(phase, amplitude, duty) * self.profile(self.z_c)
+    }
+
+    /// Z = ((R - A) cos t + Lx/2, (R - A) sin t + Ly/2, z0) for the pumped points.
+    pub fn update_targets(&self, phase: f64, amplitude: f64, duty: f64, tethers: &mut Tethers) {
+        let tf = self.time_factor(phase, amplitude, duty);
+        for p in &self.points {
+            let a = tf * p.profile;
+            let r = self.radius - a;
+            tethers.target[p.tether as usize] = [r * p.theta.cos() + self.axis[0], r * p.theta.sin() + self.axis[1], p.z0];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::tube;
+
+    #[test]
+    fn raised_cosine_peaks_at_the_amplitude_and_vanishes_outside_the_window() {
+        let s = Scene::paper();
+        let (_, g) = tube::build(&s);
+        let p = Pumping::for_tube(&s, &g);
+        assert_eq!(p.points.len(), 33 * 80, "the paper scene pumps rings k1 = 32..64");
+        let peak = p.displacement_at_centre(0.25, 0.64, 0.5);
+        assert!((peak - 0.64).abs() < 1e-15);
+        assert_eq!(p.displacement_at_centre(0.75, 0.64, 0.5), 0.0);
+        assert_eq!(p.displacement_at_centre(3.0, 0.64, 0.5), 0.0);
+        let edge = p.profile(p.z_c + 0.5 * p.l_p);
+        assert!(edge.abs() < 1e-15);
+    }
+}

@@ -167,6 +167,7 @@ pub struct Scene {
 
     // --- circle (section 8) ---
     /// cm
+    #[serde(rename = "circle_R")]
     pub circle_r: f64,
     /// points on the circle; 0 = round(2 pi R / (h/2))
     #[serde(rename = "circle_N")]
@@ -213,7 +214,7 @@ const ALIASES: &[(&str, &str)] = &[
     ("duty", "d"),
     ("radius", "R"),
     ("length", "L"),
-    ("circle_R", "circle_r"),
+    ("circle_r", "circle_R"),
 ];
 
 impl Scene {
@@ -501,10 +502,10 @@ impl Scene {
                 }
             }
             StructureKind::Circle => {
-                positive("circle_r", self.circle_r)?;
+                positive("circle_R", self.circle_r)?;
                 let room = self.lx.min(self.ly) / 2.0 - 2.0 * hx;
                 if self.circle_r >= room {
-                    return Err(Error::invalid("circle_r", self.circle_r, format!("< {room}")));
+                    return Err(Error::invalid("circle_R", self.circle_r, format!("< {room}")));
                 }
                 if self.circle_n != 0 && self.circle_n < 3 {
                     return Err(Error::invalid("circle_N", self.circle_n, "0 (automatic) or >= 3"));

@@ -1,25 +1,50 @@
-//! The whole state of a run (serde), for rollback, FMU state and comparison.
+//! The whole state of a run (serde), for rollback, FMU state and comparison
+//! with another implementation. Layout documented in docs/state.md.
+use crate::Error;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct State {
     /// format version
     pub version: u32,
-    pub nx: usize, pub ny: usize, pub nz: usize,
+    pub nx: usize,
+    pub ny: usize,
+    pub nz: usize,
     /// s
     pub t: f64,
     pub step: u64,
     /// integrated forcing phase, cycles
     pub phase: f64,
     /// current forcing: Hz, cm, 1
-    pub frequency: f64, pub amplitude: f64, pub duty: f64,
+    pub frequency: f64,
+    pub amplitude: f64,
+    pub duty: f64,
     /// velocity on the nodes, index (i*Ny + j)*Nz + k, cm/s
     pub u: [Vec<f64>; 3],
-    /// Lagrangian points, cm
+    /// Lagrangian points (unwrapped), cm
     pub points: Vec<[f64; 3]>,
-    /// tracers, cm
+    /// tracers (wrapped), cm
     pub tracers: Vec<[f64; 3]>,
     /// accumulated diagnostics
     pub diagnostics: crate::Diagnostics,
     pub cycle_marks: crate::diagnostics::CycleMarks,
+}
+
+impl State {
+    /// Compact binary form (postcard: f64 as 8 bytes, lengths as varints).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        postcard::to_stdvec(self).expect("a state always serialises")
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<State, Error> {
+        postcard::from_bytes(bytes).map_err(|e| Error::Parse(format!("binary state: {e}")))
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a state always serialises")
+    }
+
+    pub fn from_json(text: &str) -> Result<State, Error> {
+        serde_json::from_str(text).map_err(|e| Error::Parse(format!("state JSON: {e}")))
+    }
 }

@@ -1,1 +1,7 @@
-//! (being written)
+//! The periodic fluid solver (METHOD.md section 3, paper eqs. 2.27-2.28).
+pub mod advection;
+pub mod solver;
+pub mod symbols;
+
+pub use solver::FluidSolver;
+pub use symbols::Symbols;
