@@ -327,7 +327,7 @@ mod tests {
         // varies only along z), so each step multiplies it by
         // (rho/dt) / (rho/dt + mu lambda), lambda = (4/h^2) sin^2(k h/2).
         let grid = Grid::new(4, 4, 32, 0.25);
-        let (rho, mu, dt) = (1.0, 0.05, 0.01);
+        let (rho, mu, dt) = (1.0, 1.0, 0.01);
         let mut solver = FluidSolver::new(grid, Scheme::VolumeConserved, rho, mu, Advection::Upwind);
         let mut u: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
         let kz = 2.0 * std::f64::consts::PI / grid.lz;
@@ -340,7 +340,7 @@ mod tests {
         }
         let u0 = u[0].clone();
         let f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
-        let steps = 50;
+        let steps = 100;
         for _ in 0..steps {
             solver.step(&mut u, &f, dt);
         }

@@ -155,3 +155,106 @@ pub fn build(s: &Scene) -> (Structure, TubeGeometry) {
     };
     (structure, g)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::circle;
+
+    fn jiggle(x: &mut [[f64; 3]], amount: f64) {
+        let mut s = 99u64;
+        for p in x.iter_mut() {
+            for v in p.iter_mut() {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                *v += amount * ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5);
+            }
+        }
+    }
+
+    /// F_k = -(dE/dX_k)/w_k by central differences, at a few points of every kind
+    /// (both end rings, next to them, the interior).
+    fn check_against_energy(st: &Structure, x: &[[f64; 3]], probe: &[usize]) {
+        let mut force = vec![[0.0; 3]; x.len()];
+        st.compute_forces(x, &mut force);
+        let scale = force.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 1.0, "the test needs real forces ({scale})");
+        let mut y = x.to_vec();
+        let eps = 1e-6;
+        for &k in probe {
+            for q in 0..3 {
+                let x0 = y[k][q];
+                y[k][q] = x0 + eps;
+                let ep = st.energy(&y);
+                y[k][q] = x0 - eps;
+                let em = st.energy(&y);
+                y[k][q] = x0;
+                let fd = -(ep - em) / (2.0 * eps) / st.weight[k];
+                assert!(
+                    (force[k][q] - fd).abs() <= 1e-6 * scale,
+                    "point {k} component {q}: force {} vs -grad E/w {fd}",
+                    force[k][q]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn forces_are_minus_the_energy_gradient() {
+        for rest in [BendingRest::Initial, BendingRest::Straight] {
+            let s = Scene { bending_rest: rest, ..Scene::fast() };
+            let (mut st, g) = build(&s);
+            // targets off X0 so the tethers pull too
+            if let Some(t) = &mut st.tethers {
+                jiggle(&mut t.target, 0.05);
+            }
+            let mut x = st.initial.clone();
+            jiggle(&mut x, 0.05);
+            let m1 = g.m1;
+            let probe: Vec<usize> = [0, 1, 2, g.m2 / 2, g.m2 - 2, g.m2 - 1]
+                .iter()
+                .flat_map(|&k1| [g.index(k1, 0), g.index(k1, m1 - 1), g.index(k1, m1 / 3)])
+                .collect();
+            check_against_energy(&st, &x, &probe);
+        }
+        let c = Scene::circle();
+        let st = circle::build(&c);
+        let mut x = st.initial.clone();
+        jiggle(&mut x, 0.01);
+        check_against_energy(&st, &x, &[0, 1, 200, 401]);
+    }
+
+    #[test]
+    fn the_initial_tube_is_force_free() {
+        let s = Scene::paper();
+        let (st, _) = build(&s);
+        let mut force = vec![[0.0; 3]; st.len()];
+        st.compute_forces(&st.initial, &mut force);
+        let worst = force.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        // rounding of the rest lengths only: compare with one spring's scale kappa_s/l0
+        assert!(worst < 1e-9 * s.kappa_s, "largest force at rest {worst} dyne/cm^2");
+        // and the literal B0 = 0 squeezes the hoops inward by about kappa_b/R^3
+        let (st, g) = build(&Scene { bending_rest: BendingRest::Straight, ..s.clone() });
+        st.compute_forces(&st.initial, &mut force);
+        let k = g.index(g.m2 / 2, 0); // at theta = 0 inward is -x
+        let want = s.kappa_b / s.radius.powi(3);
+        assert!(force[k][0] < 0.0 && (force[k][0].abs() - want).abs() < 0.05 * want, "{} vs {want}", force[k][0]);
+    }
+
+    #[test]
+    fn circle_force_is_kappa_c_times_the_second_difference() {
+        let s = Scene::circle();
+        let st = circle::build(&s);
+        assert_eq!(st.len(), 402);
+        let n = st.len();
+        let ds = 2.0 * PI * s.circle_r / n as f64;
+        let mut f = vec![[0.0; 3]; n];
+        st.compute_forces(&st.initial, &mut f);
+        for k in [0, 100, 401] {
+            let (a, b, c) = (st.initial[(k + n - 1) % n], st.initial[k], st.initial[(k + 1) % n]);
+            for q in 0..2 {
+                let want = s.kappa_c * (a[q] - 2.0 * b[q] + c[q]) / (ds * ds);
+                assert!((f[k][q] - want).abs() < 1e-9 * want.abs().max(1.0));
+            }
+        }
+    }
+}

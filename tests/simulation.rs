@@ -1,0 +1,148 @@
+//! Properties of whole runs: volume conservation of the two schemes, a pumped
+//! run, the stability guard, state save/restore.
+
+use tubepump::{Error, Scene, Simulation, State};
+
+fn sim(scene: Scene) -> Simulation {
+    Simulation::new(Scene { threads: 1, ..scene }).unwrap()
+}
+
+fn run(sim: &mut Simulation, steps: usize) {
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+}
+
+#[test]
+fn circle_area_loss_of_typical_is_ten_times_that_of_volume_conserved() {
+    // Paper Fig. 2 with dt = 1e-3 (METHOD.md: nearly the same as 1e-4) for 0.5 s.
+    let mut loss = Vec::new();
+    for scheme in ["typical", "volume_conserved"] {
+        let mut s = Scene::circle();
+        s.set("dt", "0.001").unwrap();
+        s.set("scheme", scheme).unwrap();
+        let mut c = sim(s);
+        run(&mut c, 500);
+        loss.push(-c.diagnostics().volume_change);
+    }
+    println!("area loss after 0.5 s: typical {:.4}, volume_conserved {:.5}", loss[0], loss[1]);
+    assert!(loss[0] > 0.05, "typical should lose area visibly ({})", loss[0]);
+    assert!(loss[1] >= 0.0 && loss[0] >= 10.0 * loss[1], "typical {} vs volume_conserved {}", loss[0], loss[1]);
+}
+
+#[test]
+fn velocity_stays_discretely_divergence_free_in_a_pumped_run() {
+    for scheme in ["typical", "volume_conserved"] {
+        let mut s = Scene::fast();
+        s.set("scheme", scheme).unwrap();
+        let mut c = sim(s);
+        run(&mut c, 40);
+        let div = c.relative_divergence();
+        assert!(div < 1e-12, "{scheme}: relative divergence {div}");
+    }
+}
+
+/// A pumped `fast` run of 2 s (8 cycles at 4 Hz): finite, and the mean flux over
+/// the last complete cycle agrees at the five stations to within 20% of the
+/// stroke's peak flux. `fast` leaks through the squeezed wall (the lumen there is
+/// narrower than a grid cell; see docs/results.md), so the tolerance is loose;
+/// it still fails if the stations disagree by as much as the stroke itself.
+#[test]
+fn pumped_fast_run_stays_finite_and_stations_agree_over_a_cycle() {
+    let mut c = sim(Scene::fast());
+    let mut peak = 0.0f64;
+    while c.time() < 2.0 - 1e-9 {
+        c.step().unwrap();
+        let d = c.diagnostics();
+        assert!(d.flux.iter().all(|q| q.is_finite()));
+        peak = peak.max(d.flux.iter().fold(0.0f64, |m, q| m.max(q.abs())));
+    }
+    let d = c.diagnostics();
+    assert_eq!(d.cycles, 8);
+    let lo = d.cycle_mean_flux.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = d.cycle_mean_flux.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    println!("cycle means {:?}, spread {:.3}, peak flux {peak:.3}", d.cycle_mean_flux, hi - lo);
+    assert!(peak > 1.0, "the pump should move fluid (peak {peak})");
+    assert!(hi - lo <= 0.2 * peak, "stations disagree by {} cm^3/s (peak flux {peak})", hi - lo);
+    assert!(d.wall_displacement.abs() < 0.64 && d.volume_change.abs() < 0.5);
+}
+
+#[test]
+fn the_guard_stops_an_unstable_run_and_names_what_grew() {
+    let mut s = Scene::fast();
+    s.set("dt", "0.05").unwrap();
+    let mut c = sim(s);
+    let mut err = None;
+    for _ in 0..2000 {
+        if let Err(e) = c.step() {
+            err = Some(e);
+            break;
+        }
+        assert!(c.diagnostics().cfl < 1.0 && c.diagnostics().flux.iter().all(|q| q.is_finite()));
+    }
+    let err = err.expect("dt = 0.05 on fast must blow up");
+    let msg = err.to_string();
+    assert!(matches!(err, Error::Unstable { dt, .. } if dt == 0.05), "{msg}");
+    assert!(msg.contains("dt = 0.05") && msg.contains("at t ="), "{msg}");
+}
+
+#[test]
+fn a_refused_forcing_changes_nothing() {
+    let mut c = sim(Scene::fast());
+    for (f, a, d, key) in [(f64::NAN, 0.64, 0.5, "`f`"), (4.0, 0.9, 0.5, "`a`"), (4.0, 0.64, 0.0, "`d`"), (-1.0, 0.64, 0.5, "`f`")] {
+        let msg = c.set_forcing(f, a, d).unwrap_err().to_string();
+        assert!(msg.contains(key), "{msg}");
+        assert_eq!(c.forcing(), (4.0, 0.64, 0.5));
+    }
+    c.set_forcing(2.0, 0.32, 1.0).unwrap();
+    assert_eq!(c.forcing(), (2.0, 0.32, 1.0));
+}
+
+fn assert_same(a: &Simulation, b: &Simulation) {
+    for q in 0..3 {
+        assert!(a.velocity()[q].iter().zip(b.velocity()[q]).all(|(x, y)| x.to_bits() == y.to_bits()), "velocity differs");
+    }
+    assert!(a.points().iter().flatten().zip(b.points().iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(a.tracers().iter().flatten().zip(b.tracers().iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert_eq!(serde_json::to_string(a.diagnostics()).unwrap(), serde_json::to_string(b.diagnostics()).unwrap());
+}
+
+#[test]
+fn continuing_from_a_restored_state_is_bit_identical() {
+    let mut scene = Scene::fast();
+    scene.set("mixing", "true").unwrap();
+    let mut a = sim(scene.clone());
+    run(&mut a, 30);
+    let saved = a.save_state();
+    a.set_forcing(3.0, 0.5, 0.4).unwrap();
+    run(&mut a, 30);
+    for (how, state) in [
+        ("in memory", saved.clone()),
+        ("binary", State::from_bytes(&saved.to_bytes()).unwrap()),
+        ("json", State::from_json(&saved.to_json()).unwrap()),
+    ] {
+        assert_eq!(state, saved, "{how} round trip");
+        let mut b = sim(scene.clone());
+        run(&mut b, 3); // some other history, overwritten by the restore
+        b.restore_state(&state).unwrap();
+        b.set_forcing(3.0, 0.5, 0.4).unwrap();
+        run(&mut b, 30);
+        assert_same(&a, &b);
+    }
+    // the binary form is close to the raw size of the fields and points it holds
+    let raw = 8 * (3 * saved.u[0].len() + 3 * saved.points.len() + 3 * saved.tracers.len());
+    let bytes = saved.to_bytes().len();
+    assert!((bytes as f64) <= 1.2 * raw as f64, "{bytes} bytes for {raw} raw");
+    // a state of another grid is refused
+    let mut other = sim(Scene::fast().refined(0.5).unwrap());
+    assert!(matches!(other.restore_state(&saved), Err(Error::StateMismatch(_))));
+}
+
+#[test]
+fn thread_count_does_not_change_the_result() {
+    let mut one = sim(Scene::fast());
+    let mut two = Simulation::new(Scene { threads: 2, ..Scene::fast() }).unwrap();
+    run(&mut one, 20);
+    run(&mut two, 20);
+    assert_same(&one, &two);
+}
