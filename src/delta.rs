@@ -2,6 +2,8 @@
 //! interpolation (METHOD.md section 2).
 
 use crate::grid::Grid;
+use crate::parallel::Shared;
+use rayon::prelude::*;
 
 /// Peskin's 4-point kernel phi(r), r in units of h.
 #[inline]
@@ -62,26 +64,127 @@ pub fn compute_stencils(grid: &Grid, points: &[[f64; 3]], stencils: &mut Vec<Ste
 }
 
 /// Spreads point forces onto the grid, adding to `f`:
-/// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3).
+/// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the order of `points`.
 pub fn spread_force(grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
-    let inv_h3 = 1.0 / grid.cell_volume();
-    let (ny, nz) = (grid.ny, grid.nz);
     let [fx, fy, fz] = f;
-    for ((s, fk), &wk) in stencils.iter().zip(force).zip(weight) {
-        let scale = wk * inv_h3;
-        let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
-        for a in 0..4 {
-            for b in 0..4 {
-                let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
-                let wab = s.wx[a] * s.wy[b];
+    let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
+    for k in 0..stencils.len() {
+        // SAFETY: one caller, no concurrent access
+        unsafe { spread_one(grid, &stencils[k], &force[k], weight[k], &out) };
+    }
+}
+
+/// Adds one point's force to the 64 nodes of its stencil.
+///
+/// # Safety
+/// No other thread may touch those nodes meanwhile.
+#[inline]
+unsafe fn spread_one(grid: &Grid, s: &Stencil, fk: &[f64; 3], wk: f64, f: &[Shared<f64>; 3]) {
+    let (ny, nz) = (grid.ny, grid.nz);
+    let scale = wk / grid.cell_volume();
+    let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
+    // the four z nodes are contiguous unless the stencil wraps
+    let z0 = s.iz[0] as usize;
+    let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
+    for a in 0..4 {
+        for b in 0..4 {
+            let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+            let wab = s.wx[a] * s.wy[b];
+            if contiguous {
+                let (rx, ry, rz) = (f[0].slice(row + z0..row + z0 + 4), f[1].slice(row + z0..row + z0 + 4), f[2].slice(row + z0..row + z0 + 4));
+                for c in 0..4 {
+                    let w = wab * s.wz[c];
+                    rx[c] += g[0] * w;
+                    ry[c] += g[1] * w;
+                    rz[c] += g[2] * w;
+                }
+            } else {
                 for c in 0..4 {
                     let n = row + s.iz[c] as usize;
                     let w = wab * s.wz[c];
-                    fx[n] += g[0] * w;
-                    fy[n] += g[1] * w;
-                    fz[n] += g[2] * w;
+                    f[0].slice(n..n + 1)[0] += g[0] * w;
+                    f[1].slice(n..n + 1)[0] += g[1] * w;
+                    f[2].slice(n..n + 1)[0] += g[2] * w;
                 }
             }
+        }
+    }
+}
+
+/// Spreading in parallel without races or per-thread grids: points are sorted
+/// into blocks of `BLOCK` planes by their stencil's first plane; a stencil spans
+/// 4 planes, so a block's points touch only its own and the next block, and all
+/// even blocks (then all odd ones, then a leftover last block when the count is
+/// odd) can be spread at once. Each node receives its contributions in the same
+/// order whatever the number of threads, so results are bit-identical.
+pub struct Spreader {
+    /// 0 (x) or 2 (z): the direction the blocks cut
+    axis: usize,
+    nblocks: usize,
+    start: Vec<u32>,
+    order: Vec<u32>,
+    fill: Vec<u32>,
+    threads: usize,
+}
+
+const BLOCK: usize = 4;
+
+impl Spreader {
+    pub fn new(grid: &Grid, points: usize, threads: usize) -> Spreader {
+        let axis = if grid.nz >= 4 * BLOCK { 2 } else { 0 };
+        let n = if axis == 2 { grid.nz } else { grid.nx };
+        let nblocks = n.div_ceil(BLOCK);
+        Spreader {
+            axis,
+            nblocks,
+            start: vec![0; nblocks + 1],
+            order: vec![0; points],
+            fill: vec![0; nblocks],
+            threads,
+        }
+    }
+
+    /// As [`spread_force`], in the block order (the same for any thread count).
+    pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
+        let first = |s: &Stencil| (if self.axis == 2 { s.iz[0] } else { s.ix[0] }) as usize / BLOCK;
+        // counting sort of the points by block (stable: point order within a block)
+        self.fill.iter_mut().for_each(|c| *c = 0);
+        for s in stencils {
+            self.fill[first(s)] += 1;
+        }
+        self.start[0] = 0;
+        for b in 0..self.nblocks {
+            self.start[b + 1] = self.start[b] + self.fill[b];
+            self.fill[b] = self.start[b];
+        }
+        for (k, s) in stencils.iter().enumerate() {
+            let b = first(s);
+            self.order[self.fill[b] as usize] = k as u32;
+            self.fill[b] += 1;
+        }
+        let [fx, fy, fz] = f;
+        let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
+        let (start, order) = (&self.start, &self.order);
+        let block = |b: usize| {
+            for &k in &order[start[b] as usize..start[b + 1] as usize] {
+                let k = k as usize;
+                // SAFETY: blocks of one colour touch disjoint nodes
+                unsafe { spread_one(grid, &stencils[k], &force[k], weight[k], &out) };
+            }
+        };
+        // even blocks 0, 2, ..., then odd ones, then a leftover last block
+        // when the count is odd (it would touch block 0 across the wrap)
+        let paired = self.nblocks - self.nblocks % 2;
+        for parity in 0..2 {
+            let count = paired / 2;
+            if self.threads > 1 && self.nblocks >= 4 {
+                (0..count).into_par_iter().for_each(|m| block(2 * m + parity));
+            } else {
+                (0..count).for_each(|m| block(2 * m + parity));
+            }
+        }
+        if paired < self.nblocks {
+            block(self.nblocks - 1);
         }
     }
 }
@@ -92,6 +195,15 @@ pub fn interpolate_velocity(grid: &Grid, stencils: &[Stencil], u: &[Vec<f64>; 3]
     for (s, o) in stencils.iter().zip(out.iter_mut()) {
         *o = interpolate_one(ny, nz, s, u);
     }
+}
+
+/// As [`interpolate_velocity`], split over `threads` parts of the point list.
+pub fn interpolate_velocity_parallel(grid: &Grid, stencils: &[Stencil], u: &[Vec<f64>; 3], out: &mut [[f64; 3]], threads: usize) {
+    if threads <= 1 || out.len() < 256 {
+        return interpolate_velocity(grid, stencils, u, out);
+    }
+    let chunk = out.len().div_ceil(threads);
+    out.par_chunks_mut(chunk).zip(stencils.par_chunks(chunk)).for_each(|(o, s)| interpolate_velocity(grid, s, u, o));
 }
 
 #[inline]

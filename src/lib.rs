@@ -11,6 +11,7 @@ pub mod diagnostics;
 pub mod error;
 pub mod fluid;
 pub mod grid;
+pub mod parallel;
 pub mod pumping;
 pub mod scene;
 pub mod simulation;

@@ -1,9 +1,9 @@
 //! The time step in METHOD.md section 6's order, the stability guard, and the
 //! whole state.
 
-use crate::delta::{compute_stencils, interpolate_velocity, spread_force, Stencil};
+use crate::delta::{compute_stencils, interpolate_velocity_parallel, Spreader, Stencil};
 use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing, Stations};
-use crate::fluid::FluidSolver;
+use crate::fluid::solver::{FieldStats, FluidSolver};
 use crate::grid::Grid;
 use crate::pumping::Pumping;
 use crate::scene::{StructureKind, Scene};
@@ -43,6 +43,10 @@ pub struct Simulation {
     diag: Diagnostics,
     marks: CycleMarks,
     pool: Option<rayon::ThreadPool>,
+    threads: usize,
+    spreader: Spreader,
+    /// where the bench's transforms land (made on first use)
+    transform_sink: Option<[Vec<f64>; 3]>,
 }
 
 impl Simulation {
@@ -50,7 +54,6 @@ impl Simulation {
     pub fn new(scene: Scene) -> Result<Simulation, Error> {
         scene.validate()?;
         let grid = Grid::new(scene.nx, scene.ny, scene.nz, scene.spacing());
-        let solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection);
         let (structure, tube) = match scene.structure {
             StructureKind::Tube => {
                 let (s, g) = tube::build(&scene);
@@ -108,7 +111,12 @@ impl Simulation {
             None
         };
         let ntracers = tracers.len();
+        let solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection, threads);
+        let spreader = Spreader::new(&grid, np, threads);
         Ok(Simulation {
+            threads,
+            spreader,
+            transform_sink: None,
             frequency: scene.frequency,
             amplitude: scene.amplitude,
             duty: scene.duty,
@@ -186,16 +194,13 @@ impl Simulation {
         }
         // (2) forces F^n from X^n
         self.structure.compute_forces(&self.structure.points, &mut self.force);
-        // (3) spread f^n at X^n
-        for c in &mut self.f {
-            c.iter_mut().for_each(|v| *v = 0.0);
-        }
+        // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
         compute_stencils(&self.grid, &self.structure.points, &mut self.stencils);
-        spread_force(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
+        self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         // (4) fluid step to u^{n+1}
-        self.solver.step(&mut self.u, &self.f, dt);
+        let stats = self.solver.step(&mut self.u, &mut self.f, dt);
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
-        interpolate_velocity(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points);
+        interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
         let power = self.pump_power();
         for (x, v) in self.structure.points.iter_mut().zip(&self.velocity_at_points) {
             for q in 0..3 {
@@ -204,7 +209,7 @@ impl Simulation {
         }
         if !self.tracers.is_empty() {
             compute_stencils(&self.grid, &self.tracers, &mut self.tracer_stencils);
-            interpolate_velocity(&self.grid, &self.tracer_stencils, &self.u, &mut self.velocity_at_tracers);
+            interpolate_velocity_parallel(&self.grid, &self.tracer_stencils, &self.u, &mut self.velocity_at_tracers, self.threads);
             let box_len = [self.grid.lx, self.grid.ly, self.grid.lz];
             for (x, v) in self.tracers.iter_mut().zip(&self.velocity_at_tracers) {
                 for q in 0..3 {
@@ -219,7 +224,7 @@ impl Simulation {
         self.diag.dt = dt;
         self.diag.pump_power = power;
         self.diag.work += dt * power;
-        self.measure(dt)?;
+        self.measure(dt, stats)?;
         Ok(())
     }
 
@@ -239,21 +244,11 @@ impl Simulation {
     }
 
     /// Section 7's diagnostics and the stability guard (finite fields, CFL).
-    fn measure(&mut self, dt: f64) -> Result<(), Error> {
+    fn measure(&mut self, dt: f64, stats: FieldStats) -> Result<(), Error> {
         let h = self.grid.h;
         let n = self.grid.len();
-        let [ux, uy, uz] = &self.u;
-        let (mut max_sum, mut max_c, mut sq, mut sum_uz) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-        let mut finite = true;
-        for m in 0..n {
-            let (a, b, c) = (ux[m], uy[m], uz[m]);
-            finite &= a.is_finite() & b.is_finite() & c.is_finite();
-            let s = a.abs() + b.abs() + c.abs();
-            max_sum = max_sum.max(s);
-            max_c = max_c.max(a.abs().max(b.abs()).max(c.abs()));
-            sq += a * a + b * b + c * c;
-            sum_uz += c;
-        }
+        let FieldStats { finite, max_sum, max_component: max_c, sum_sq: sq, sum_uz } = stats;
+        let uz = &self.u[2];
         let d = &mut self.diag;
         let unstable = |what: &str, value: f64, limit: f64| Error::Unstable {
             what: what.to_string(),
@@ -430,10 +425,12 @@ impl Simulation {
     /// Exactly the 3 forward and 3 inverse transforms of one step, for the
     /// bench's FFT floor; changes no state.
     pub fn run_transforms_only(&mut self) {
+        let n = self.grid.len();
+        let sink = self.transform_sink.get_or_insert_with(|| std::array::from_fn(|_| vec![0.0; n]));
         let (solver, u) = (&mut self.solver, &self.u);
         match &self.pool {
-            Some(pool) => pool.install(|| solver.run_transforms_only(u)),
-            None => solver.run_transforms_only(u),
+            Some(pool) => pool.install(|| solver.run_transforms_only(u, sink)),
+            None => solver.run_transforms_only(u, sink),
         }
     }
 

@@ -43,7 +43,7 @@ fn velocity_stays_discretely_divergence_free_in_a_pumped_run() {
 }
 
 /// A pumped `fast` run of 2 s (8 cycles at 4 Hz): finite, and the mean flux over
-/// the last complete cycle agrees at the five stations to within 20% of the
+/// the last complete cycle agrees at the five stations to within 10% of the
 /// stroke's peak flux. `fast` leaks through the squeezed wall (the lumen there is
 /// narrower than a grid cell; see docs/results.md), so the tolerance is loose;
 /// it still fails if the stations disagree by as much as the stroke itself.
@@ -63,7 +63,7 @@ fn pumped_fast_run_stays_finite_and_stations_agree_over_a_cycle() {
     let hi = d.cycle_mean_flux.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     println!("cycle means {:?}, spread {:.3}, peak flux {peak:.3}", d.cycle_mean_flux, hi - lo);
     assert!(peak > 1.0, "the pump should move fluid (peak {peak})");
-    assert!(hi - lo <= 0.2 * peak, "stations disagree by {} cm^3/s (peak flux {peak})", hi - lo);
+    assert!(hi - lo <= 0.1 * peak, "stations disagree by {} cm^3/s (peak flux {peak})", hi - lo);
     assert!(d.wall_displacement.abs() < 0.64 && d.volume_change.abs() < 0.5);
 }
 

@@ -3,19 +3,67 @@
 //! solved mode by mode:
 //!     u_hat = (r_hat - d (d.r_hat)/|d|^2) / (rho/dt + mu lambda).
 //!
-//! Layout: real fields (i*Ny + j)*Nz + k; spectra (i*Ny + j)*Nzc + kz with
-//! Nzc = Nz/2 + 1 (real-to-complex along the contiguous z lines, then complex
-//! transforms along y and x through a transposed scratch block). Every plan and
-//! buffer is made in `new`; `step` allocates nothing.
+//! Layout, chosen so every transform runs over contiguous lines:
+//! - real fields (i*Ny + j)*Nz + k (z contiguous);
+//! - the real-to-complex transform runs along each z line, in groups of `GROUP`
+//!   lines whose results are written out transposed, to (kz, i, j) (j contiguous);
+//! - y transforms then run on contiguous lines; each kz plane is transposed in
+//!   cache to (j, i) for the x transforms, and the spectrum stays in that
+//!   (kz, j, i) layout for the projection; the inverse retraces the steps.
+//!
+//! The right-hand side (with upwind advection) is fused into the z transforms,
+//! the 1/N normalisation into the Helmholtz division, and the stability
+//! statistics (finite, CFL, max, rms, mean u_z) into the inverse z transforms.
+//! Every plan and buffer is made in `new`; `step` allocates nothing.
 
 use super::advection::{advect_line, Neighbours};
 use super::symbols::Symbols;
 use crate::grid::Grid;
+use crate::parallel::{each_part, range, Shared};
 use crate::scene::{Advection, Scheme};
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 use std::sync::Arc;
+
+/// z lines transformed together before their spectra are written out transposed.
+const GROUP: usize = 16;
+
+/// Per-thread scratch.
+struct Part {
+    /// GROUP z spectra of each component
+    tile: [Vec<Complex64>; 3],
+    /// one z line of each component
+    line: [Vec<f64>; 3],
+    advect: [Vec<f64>; 3],
+    real_scratch: Vec<Complex64>,
+    plane: Vec<Complex64>,
+    fft_scratch: Vec<Complex64>,
+}
+
+/// Statistics of u^{n+1} for the guard and the diagnostics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FieldStats {
+    pub finite: bool,
+    /// max over nodes of |u_x| + |u_y| + |u_z|, cm/s
+    pub max_sum: f64,
+    /// max over nodes and components of |u_c|, cm/s
+    pub max_component: f64,
+    /// sum over nodes of |u|^2
+    pub sum_sq: f64,
+    /// sum over nodes of u_z
+    pub sum_uz: f64,
+}
+
+/// Per-line partial results, reduced in line order (thread-count independent).
+#[derive(Clone, Copy, Default)]
+struct LineStats {
+    finite: bool,
+    max_sum: f64,
+    max_component: f64,
+    sum_sq: f64,
+    sum_uz: f64,
+}
 
 pub struct FluidSolver {
     pub grid: Grid,
@@ -30,17 +78,16 @@ pub struct FluidSolver {
     ifft_x: Arc<dyn Fft<f64>>,
     fft_y: Arc<dyn Fft<f64>>,
     ifft_y: Arc<dyn Fft<f64>>,
-    /// the three spectra (right-hand side, then the new velocity)
+    /// the three spectra, (kz, i, j) between the y and x transforms, else (kz, j, i)
     spec: [Vec<Complex64>; 3],
-    line: Vec<f64>,
-    advect: Vec<f64>,
-    real_scratch: Vec<Complex64>,
-    block: Vec<Complex64>,
-    fft_scratch: Vec<Complex64>,
+    parts: Vec<Part>,
+    /// per z line: sum of A(u)_c (momentum-conserving advection)
+    line_sums: Vec<[f64; 3]>,
+    line_stats: Vec<LineStats>,
 }
 
 impl FluidSolver {
-    pub fn new(grid: Grid, scheme: Scheme, rho: f64, mu: f64, advection: Advection) -> FluidSolver {
+    pub fn new(grid: Grid, scheme: Scheme, rho: f64, mu: f64, advection: Advection, threads: usize) -> FluidSolver {
         let (nx, ny, nz) = (grid.nx, grid.ny, grid.nz);
         let nzc = nz / 2 + 1;
         let symbols = Symbols::new(scheme, [nx, ny, nz], [nx, ny, nzc], grid.h);
@@ -56,12 +103,18 @@ impl FluidSolver {
             (Some(a), Some(b)) => a.get_scratch_len().max(b.get_scratch_len()),
             _ => 0,
         };
-        let fft_scratch_len = [&fft_x, &ifft_x, &fft_y, &ifft_y]
-            .iter()
-            .map(|p| p.get_inplace_scratch_len())
-            .max()
-            .unwrap_or(0);
-        let nspec = nx * ny * nzc;
+        let fft_scratch_len = [&fft_x, &ifft_x, &fft_y, &ifft_y].iter().map(|p| p.get_inplace_scratch_len()).max().unwrap_or(0);
+        let zero = Complex64::new(0.0, 0.0);
+        let parts = (0..threads.max(1))
+            .map(|_| Part {
+                tile: std::array::from_fn(|_| vec![zero; GROUP * nzc]),
+                line: std::array::from_fn(|_| vec![0.0; nz]),
+                advect: std::array::from_fn(|_| vec![0.0; nz]),
+                real_scratch: vec![zero; real_scratch_len],
+                plane: vec![zero; nx * ny],
+                fft_scratch: vec![zero; fft_scratch_len],
+            })
+            .collect();
         FluidSolver {
             grid,
             nzc,
@@ -75,179 +128,291 @@ impl FluidSolver {
             ifft_x,
             fft_y,
             ifft_y,
-            spec: std::array::from_fn(|_| vec![Complex64::new(0.0, 0.0); nspec]),
-            line: vec![0.0; nz],
-            advect: vec![0.0; nz],
-            real_scratch: vec![Complex64::new(0.0, 0.0); real_scratch_len],
-            block: vec![Complex64::new(0.0, 0.0); nx.max(ny) * nzc],
-            fft_scratch: vec![Complex64::new(0.0, 0.0); fft_scratch_len],
+            spec: std::array::from_fn(|_| vec![zero; nx * ny * nzc]),
+            parts,
+            line_sums: vec![[0.0; 3]; nx * ny],
+            line_stats: vec![LineStats::default(); nx * ny],
         }
     }
 
-    /// Advances u^n to u^{n+1} in place, with the spread force f^n (dyne/cm^3).
-    pub fn step(&mut self, u: &mut [Vec<f64>; 3], f: &[Vec<f64>; 3], dt: f64) {
+    /// Advances u^n to u^{n+1} in place, with the spread force f^n (dyne/cm^3),
+    /// which it consumes: `f` is left zero, ready for the next spreading.
+    pub fn step(&mut self, u: &mut [Vec<f64>; 3], f: &mut [Vec<f64>; 3], dt: f64) -> FieldStats {
         let grid = self.grid;
-        let (nx, ny, nz) = (grid.nx, grid.ny, grid.nz);
+        let nz = grid.nz;
         let rho = self.rho;
         let rho_dt = rho / dt;
         let advect = self.advection != Advection::Off;
-        let mut advect_sum = [0.0f64; 3];
-        // Right-hand side r = rho u/dt - rho A(u) + f, fused with the z transforms.
-        for c in 0..3 {
-            for i in 0..nx {
-                for j in 0..ny {
-                    let nb = Neighbours::of(&grid, i, j);
-                    let at = nb.here;
-                    if advect {
-                        advect_line(&grid, nb, u, c, &mut self.advect);
-                    }
-                    let (uc, fc) = (&u[c][at..at + nz], &f[c][at..at + nz]);
+        let fs = [Shared::new(&mut f[0]), Shared::new(&mut f[1]), Shared::new(&mut f[2])];
+        let uu: &[Vec<f64>; 3] = u;
+        // r = rho u/dt - rho A(u) + f, one z line (three components) at a time
+        self.forward_fields(&|l, lines, scratch| {
+            let at = l * nz;
+            if advect {
+                advect_line(&grid, Neighbours::of(&grid, l / grid.ny, l % grid.ny), uu, scratch);
+            }
+            let mut sums = [0.0; 3];
+            for c in 0..3 {
+                // SAFETY: each z line belongs to exactly one part
+                let fl = unsafe { fs[c].slice(at..at + nz) };
+                let ul = &uu[c][at..at + nz];
+                let line = &mut lines[c][..nz];
+                if advect {
+                    let a = &scratch[c][..nz];
+                    let mut sum = 0.0;
                     for k in 0..nz {
-                        let a = if advect { self.advect[k] } else { 0.0 };
-                        advect_sum[c] += a;
-                        self.line[k] = rho_dt * uc[k] - rho * a + fc[k];
+                        sum += a[k];
+                        line[k] = rho_dt * ul[k] - rho * a[k] + fl[k];
+                        fl[k] = 0.0;
                     }
-                    let out = (i * ny + j) * self.nzc;
-                    forward_z(&self.r2c, &mut self.line, &mut self.spec[c][out..out + self.nzc], &mut self.real_scratch);
+                    sums[c] = sum;
+                } else {
+                    for k in 0..nz {
+                        line[k] = rho_dt * ul[k] + fl[k];
+                        fl[k] = 0.0;
+                    }
                 }
+            }
+            sums
+        });
+        for c in 0..3 {
+            if self.advection == Advection::UpwindMomentumConserving {
+                // Removing A's box mean changes only the k = 0 coefficient, where
+                // the transform is the sum over the nodes.
+                let total: f64 = self.line_sums.iter().map(|s| s[c]).sum();
+                self.spec[c][0] += Complex64::new(rho * total, 0.0);
             }
             self.transform_xy(c, true);
         }
-        if self.advection == Advection::UpwindMomentumConserving {
-            // Removing A's box mean only changes the k = 0 coefficient:
-            // its transform there is the sum over the nodes.
-            for c in 0..3 {
-                self.spec[c][0] += Complex64::new(rho * advect_sum[c], 0.0);
-            }
-        }
         self.project_and_divide(dt);
-        let scale = 1.0 / grid.len() as f64;
         for c in 0..3 {
             self.transform_xy(c, false);
-            for i in 0..nx {
-                for j in 0..ny {
-                    let at = (i * ny + j) * nz;
-                    let from = (i * ny + j) * self.nzc;
-                    let out = &mut u[c][at..at + nz];
-                    inverse_z(&self.c2r, &mut self.spec[c][from..from + self.nzc], out, &mut self.real_scratch);
-                    for v in out.iter_mut() {
-                        *v *= scale;
-                    }
-                }
-            }
         }
+        self.inverse_all(u)
     }
 
-    /// The mode-by-mode projection and Helmholtz division.
+    /// z transforms of the three components, lines filled by
+    /// `fill(line, out, scratch)` (which returns per-line sums kept in
+    /// `line_sums`), written out transposed to (kz, i, j).
+    fn forward_fields<F>(&mut self, fill: &F)
+    where
+        F: Fn(usize, &mut [Vec<f64>; 3], &mut [Vec<f64>; 3]) -> [f64; 3] + Sync,
+    {
+        let nxy = self.grid.nx * self.grid.ny;
+        let nzc = self.nzc;
+        let nparts = self.parts.len();
+        let [s0, s1, s2] = &mut self.spec;
+        let spec = [Shared::new(s0), Shared::new(s1), Shared::new(s2)];
+        let sums = Shared::new(&mut self.line_sums);
+        let r2c = &self.r2c;
+        each_part(&mut self.parts, |t, p| {
+            let lines = range(nxy, nparts, t);
+            let mut g0 = lines.start;
+            while g0 < lines.end {
+                let g1 = (g0 + GROUP).min(lines.end);
+                for l in g0..g1 {
+                    let s = fill(l, &mut p.line, &mut p.advect);
+                    // SAFETY: line l belongs to this part only
+                    unsafe { sums.write(l, s) };
+                    let o = (l - g0) * nzc;
+                    for c in 0..3 {
+                        forward_z(r2c, &mut p.line[c], &mut p.tile[c][o..o + nzc], &mut p.real_scratch);
+                    }
+                }
+                for c in 0..3 {
+                    for kz in 0..nzc {
+                        // SAFETY: indices kz*nxy + l with l in this part's lines
+                        let row = unsafe { spec[c].slice(kz * nxy + g0..kz * nxy + g1) };
+                        for (l, v) in row.iter_mut().enumerate() {
+                            *v = p.tile[c][l * nzc + kz];
+                        }
+                    }
+                }
+                g0 = g1;
+            }
+        });
+    }
+
+    /// Inverse z transforms of the three components from (kz, i, j) into `u`,
+    /// normalised already, with the field statistics.
+    fn inverse_all(&mut self, u: &mut [Vec<f64>; 3]) -> FieldStats {
+        let (nxy, nz, nzc) = (self.grid.nx * self.grid.ny, self.grid.nz, self.nzc);
+        let nparts = self.parts.len();
+        let out = [Shared::new(&mut u[0]), Shared::new(&mut u[1]), Shared::new(&mut u[2])];
+        let stats = Shared::new(&mut self.line_stats);
+        let c2r = &self.c2r;
+        let spec_ro: [&[Complex64]; 3] = [&self.spec[0], &self.spec[1], &self.spec[2]];
+        each_part(&mut self.parts, |t, p| {
+            let lines = range(nxy, nparts, t);
+            let mut g0 = lines.start;
+            while g0 < lines.end {
+                let g1 = (g0 + GROUP).min(lines.end);
+                for c in 0..3 {
+                    let tile = &mut p.tile[c];
+                    for kz in 0..nzc {
+                        let row = &spec_ro[c][kz * nxy + g0..kz * nxy + g1];
+                        for (l, v) in row.iter().enumerate() {
+                            tile[l * nzc + kz] = *v;
+                        }
+                    }
+                    for l in g0..g1 {
+                        let o = (l - g0) * nzc;
+                        // SAFETY: line l belongs to this part only
+                        let ul = unsafe { out[c].slice(l * nz..(l + 1) * nz) };
+                        inverse_z(c2r, &mut tile[o..o + nzc], ul, &mut p.real_scratch);
+                    }
+                }
+                for l in g0..g1 {
+                    let r = l * nz..(l + 1) * nz;
+                    // SAFETY: as above; read back what this part just wrote
+                    let (a, b, w) = unsafe { (out[0].slice(r.clone()), out[1].slice(r.clone()), out[2].slice(r)) };
+                    let mut s = LineStats { finite: true, ..LineStats::default() };
+                    for k in 0..nz {
+                        let (x, y, z) = (a[k], b[k], w[k]);
+                        s.finite &= x.is_finite() & y.is_finite() & z.is_finite();
+                        s.max_sum = s.max_sum.max(x.abs() + y.abs() + z.abs());
+                        s.max_component = s.max_component.max(x.abs().max(y.abs()).max(z.abs()));
+                        s.sum_sq += x * x + y * y + z * z;
+                        s.sum_uz += z;
+                    }
+                    // SAFETY: line l belongs to this part only
+                    unsafe { stats.write(l, s) };
+                }
+                g0 = g1;
+            }
+        });
+        let mut total = FieldStats { finite: true, ..FieldStats::default() };
+        for s in &self.line_stats {
+            total.finite &= s.finite;
+            total.max_sum = total.max_sum.max(s.max_sum);
+            total.max_component = total.max_component.max(s.max_component);
+            total.sum_sq += s.sum_sq;
+            total.sum_uz += s.sum_uz;
+        }
+        total
+    }
+
+    /// The mode-by-mode projection and Helmholtz division, layout (kz, j, i);
+    /// the inverse transform's 1/N is folded into the division.
     fn project_and_divide(&mut self, dt: f64) {
         let (nx, ny, nzc) = (self.grid.nx, self.grid.ny, self.nzc);
         let rho_dt = self.rho / dt;
         let mu = self.mu;
+        let norm = 1.0 / self.grid.len() as f64;
+        let nparts = self.parts.len();
         let s = &self.symbols;
-        let [sx, sy, sz] = &mut self.spec;
-        for i in 0..nx {
-            for j in 0..ny {
-                let base = (i * ny + j) * nzc;
-                for k in 0..nzc {
-                    let n = base + k;
-                    let d = s.d(i, j, k);
-                    let inv = 1.0 / (rho_dt + mu * s.lambda(i, j, k));
-                    let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    if dd == 0.0 {
-                        sx[n] *= inv;
-                        sy[n] *= inv;
-                        sz[n] *= inv;
-                    } else {
-                        let q = (sx[n] * d[0] + sy[n] * d[1] + sz[n] * d[2]) / dd;
-                        sx[n] = (sx[n] - q * d[0]) * inv;
-                        sy[n] = (sy[n] - q * d[1]) * inv;
-                        sz[n] = (sz[n] - q * d[2]) * inv;
+        let sp = [Shared::new(&mut self.spec[0]), Shared::new(&mut self.spec[1]), Shared::new(&mut self.spec[2])];
+        each_part(&mut self.parts, |t, _| {
+            for k in range(nzc, nparts, t) {
+                let plane = k * nx * ny..(k + 1) * nx * ny;
+                // SAFETY: kz planes are split between the parts
+                let (sx, sy, sz) = unsafe { (sp[0].slice(plane.clone()), sp[1].slice(plane.clone()), sp[2].slice(plane)) };
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let n = j * nx + i;
+                        let d = s.d(i, j, k);
+                        let inv = norm / (rho_dt + mu * s.lambda(i, j, k));
+                        let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                        if dd == 0.0 {
+                            sx[n] *= inv;
+                            sy[n] *= inv;
+                            sz[n] *= inv;
+                        } else {
+                            let q = (sx[n] * d[0] + sy[n] * d[1] + sz[n] * d[2]) / dd;
+                            sx[n] = (sx[n] - q * d[0]) * inv;
+                            sy[n] = (sy[n] - q * d[1]) * inv;
+                            sz[n] = (sz[n] - q * d[2]) * inv;
+                        }
                     }
                 }
             }
-        }
+        });
     }
 
-    /// Complex transforms along y and x of spectrum c (forward or inverse).
+    /// Complex transforms along y and x of spectrum c. Forward: (kz, i, j) to
+    /// (kz, j, i); inverse: back.
     fn transform_xy(&mut self, c: usize, forward: bool) {
         let (nx, ny, nzc) = (self.grid.nx, self.grid.ny, self.nzc);
+        let nparts = self.parts.len();
+        let spec = Shared::new(&mut self.spec[c]);
         let (fy, fx) = if forward { (&self.fft_y, &self.fft_x) } else { (&self.ifft_y, &self.ifft_x) };
-        let spec = &mut self.spec[c];
-        let block = &mut self.block;
-        // y: for each x-plane, gather the (j, kz) block transposed to kz-major lines.
-        if ny > 1 {
-            for i in 0..nx {
-                let plane = &mut spec[i * ny * nzc..(i + 1) * ny * nzc];
-                for j in 0..ny {
-                    for k in 0..nzc {
-                        block[k * ny + j] = plane[j * nzc + k];
+        let plane_len = nx * ny;
+        // y: contiguous lines of length ny, (kz, i) of them
+        let y_pass = |p: &mut Part, t: usize| {
+            let lines = range(nzc * nx, nparts, t);
+            if ny > 1 && !lines.is_empty() {
+                // SAFETY: whole y lines are split between the parts
+                let chunk = unsafe { spec.slice(lines.start * ny..lines.end * ny) };
+                fy.process_with_scratch(chunk, &mut p.fft_scratch);
+            }
+        };
+        // x: per kz plane, transpose in cache and transform
+        let x_pass = |p: &mut Part, t: usize| {
+            for k in range(nzc, nparts, t) {
+                // SAFETY: kz planes are split between the parts
+                let plane = unsafe { spec.slice(k * plane_len..(k + 1) * plane_len) };
+                if forward {
+                    // (i, j) -> (j, i), then x lines
+                    transpose(plane, &mut p.plane, nx, ny);
+                    if nx > 1 {
+                        fx.process_with_scratch(&mut p.plane, &mut p.fft_scratch);
                     }
-                }
-                fy.process_with_scratch(&mut block[..ny * nzc], &mut self.fft_scratch);
-                for j in 0..ny {
-                    for k in 0..nzc {
-                        plane[j * nzc + k] = block[k * ny + j];
+                    plane.copy_from_slice(&p.plane);
+                } else {
+                    if nx > 1 {
+                        fx.process_with_scratch(plane, &mut p.fft_scratch);
                     }
+                    // (j, i) -> (i, j)
+                    transpose(plane, &mut p.plane, ny, nx);
+                    plane.copy_from_slice(&p.plane);
                 }
             }
-        }
-        // x: for each y, gather the (i, kz) block.
-        if nx > 1 {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let at = (i * ny + j) * nzc;
-                    for k in 0..nzc {
-                        block[k * nx + i] = spec[at + k];
-                    }
-                }
-                fx.process_with_scratch(&mut block[..nx * nzc], &mut self.fft_scratch);
-                for i in 0..nx {
-                    let at = (i * ny + j) * nzc;
-                    for k in 0..nzc {
-                        spec[at + k] = block[k * nx + i];
-                    }
-                }
-            }
+        };
+        if forward {
+            each_part(&mut self.parts, |t, p| y_pass(p, t));
+            each_part(&mut self.parts, |t, p| x_pass(p, t));
+        } else {
+            each_part(&mut self.parts, |t, p| x_pass(p, t));
+            each_part(&mut self.parts, |t, p| y_pass(p, t));
         }
     }
 
-    /// Transforms of the real fields `u` into the spectra (unnormalised).
+    /// Transforms of the real fields `u` into the spectra (unnormalised),
+    /// leaving them in the projection's (kz, j, i) layout.
     pub fn forward(&mut self, u: &[Vec<f64>; 3]) {
-        let (nx, ny, nz) = (self.grid.nx, self.grid.ny, self.grid.nz);
-        for c in 0..3 {
-            for l in 0..nx * ny {
-                self.line.copy_from_slice(&u[c][l * nz..(l + 1) * nz]);
-                let out = l * self.nzc;
-                forward_z(&self.r2c, &mut self.line, &mut self.spec[c][out..out + self.nzc], &mut self.real_scratch);
+        let nz = self.grid.nz;
+        self.forward_fields(&|l, lines, _| {
+            for c in 0..3 {
+                lines[c].copy_from_slice(&u[c][l * nz..(l + 1) * nz]);
             }
+            [0.0; 3]
+        });
+        for c in 0..3 {
             self.transform_xy(c, true);
         }
     }
 
-    /// Exactly the transforms of one step (three forward, three inverse) on the
-    /// solver's own buffers, for the bench's FFT floor. Leaves `u` untouched.
-    pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3]) {
+    /// Exactly the transforms of one step (three forward, three inverse, with
+    /// their transposes) on the solver's own buffers, for the bench's FFT floor.
+    /// Leaves `u` untouched (the inverse lands in `sink`, one field long).
+    pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3], sink: &mut [Vec<f64>; 3]) {
         self.forward(u);
-        let (nx, ny) = (self.grid.nx, self.grid.ny);
         for c in 0..3 {
             self.transform_xy(c, false);
-            for l in 0..nx * ny {
-                let from = l * self.nzc;
-                inverse_z(&self.c2r, &mut self.spec[c][from..from + self.nzc], &mut self.line, &mut self.real_scratch);
-            }
         }
+        self.inverse_all(sink);
     }
 
-    /// max over modes of |d . u_hat| / max |u_hat|: the discrete divergence G.u
-    /// relative to the field, computed in Fourier space.
+    /// max over modes of |d . u_hat| relative to |d| |u_hat|: the discrete
+    /// divergence G.u relative to the field, computed in Fourier space.
     pub fn relative_divergence(&mut self, u: &[Vec<f64>; 3]) -> f64 {
         self.forward(u);
         let (nx, ny, nzc) = (self.grid.nx, self.grid.ny, self.nzc);
         let (mut div, mut size) = (0.0f64, 0.0f64);
-        for i in 0..nx {
+        for k in 0..nzc {
             for j in 0..ny {
-                for k in 0..nzc {
-                    let n = (i * ny + j) * nzc + k;
+                for i in 0..nx {
+                    let n = (k * ny + j) * nx + i;
                     let d = self.symbols.d(i, j, k);
                     let v = [self.spec[0][n], self.spec[1][n], self.spec[2][n]];
                     let g = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
@@ -261,6 +426,21 @@ impl FluidSolver {
             0.0
         } else {
             div / size
+        }
+    }
+}
+
+/// out (cols x rows) = transpose of a (rows x cols), row-major.
+#[inline]
+fn transpose(a: &[Complex64], out: &mut [Complex64], rows: usize, cols: usize) {
+    const B: usize = 8;
+    for r0 in (0..rows).step_by(B) {
+        for c0 in (0..cols).step_by(B) {
+            for r in r0..(r0 + B).min(rows) {
+                for c in c0..(c0 + B).min(cols) {
+                    out[c * rows + r] = a[r * cols + c];
+                }
+            }
         }
     }
 }
@@ -306,18 +486,46 @@ mod tests {
     fn projection_leaves_divergence_zero_for_both_schemes() {
         for (nz, grid) in [(16, Grid::new(8, 8, 16, 0.25)), (1, Grid::new(16, 16, 1, 0.125))] {
             for scheme in [Scheme::Typical, Scheme::VolumeConserved] {
-                let mut solver = FluidSolver::new(grid, scheme, 1.0, 0.01, Advection::Upwind);
+                let mut solver = FluidSolver::new(grid, scheme, 1.0, 0.01, Advection::Upwind, 1);
                 let mut u = random_field(&grid, 7);
                 if nz == 1 {
                     u[2].iter_mut().for_each(|v| *v = 0.0);
                 }
                 let before = solver.relative_divergence(&u);
-                let f = random_field(&grid, 11);
-                solver.step(&mut u, &f, 0.001);
+                let mut f = random_field(&grid, 11);
+                solver.step(&mut u, &mut f, 0.001);
+                assert!(f.iter().flatten().all(|v| *v == 0.0), "the step consumes the force");
                 let after = solver.relative_divergence(&u);
                 assert!(before > 1e-3, "{scheme:?}: random field should diverge ({before})");
                 assert!(after < 1e-13, "{scheme:?} nz={nz}: divergence {after} after projection");
             }
+        }
+    }
+
+    #[test]
+    fn transforms_invert_and_do_not_depend_on_the_thread_count() {
+        let grid = Grid::new(8, 12, 20, 0.25);
+        let u = random_field(&grid, 3);
+        let mut results = Vec::new();
+        for threads in [1, 3] {
+            let mut solver = FluidSolver::new(grid, Scheme::VolumeConserved, 1.0, 0.01, Advection::Upwind, threads);
+            let mut sink: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| solver.run_transforms_only(&u, &mut sink));
+            // unnormalised round trip: N u
+            let n = grid.len() as f64;
+            for c in 0..3 {
+                for m in 0..grid.len() {
+                    assert!((sink[c][m] / n - u[c][m]).abs() < 1e-13);
+                }
+            }
+            let mut v = u.clone();
+            let mut f = random_field(&grid, 5);
+            pool.install(|| solver.step(&mut v, &mut f, 0.01));
+            results.push(v);
+        }
+        for c in 0..3 {
+            assert!(results[0][c].iter().zip(&results[1][c]).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
     }
 
@@ -328,7 +536,7 @@ mod tests {
         // (rho/dt) / (rho/dt + mu lambda), lambda = (4/h^2) sin^2(k h/2).
         let grid = Grid::new(4, 4, 32, 0.25);
         let (rho, mu, dt) = (1.0, 1.0, 0.01);
-        let mut solver = FluidSolver::new(grid, Scheme::VolumeConserved, rho, mu, Advection::Upwind);
+        let mut solver = FluidSolver::new(grid, Scheme::VolumeConserved, rho, mu, Advection::Upwind, 1);
         let mut u: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
         let kz = 2.0 * std::f64::consts::PI / grid.lz;
         for i in 0..4 {
@@ -339,10 +547,10 @@ mod tests {
             }
         }
         let u0 = u[0].clone();
-        let f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
+        let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
         let steps = 100;
         for _ in 0..steps {
-            solver.step(&mut u, &f, dt);
+            solver.step(&mut u, &mut f, dt);
         }
         let lambda = 4.0 / (grid.h * grid.h) * (0.5 * kz * grid.h).sin().powi(2);
         let factor = ((rho / dt) / (rho / dt + mu * lambda)).powi(steps);

@@ -1,0 +1,60 @@
+//! Static partitions of the step's loops over a fixed number of parts (one per
+//! worker thread), each with scratch allocated at build time. Results do not
+//! depend on the partition: every reduction is stored per line and summed in a
+//! fixed order, so runs are bit-identical across thread counts.
+
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// The contiguous range of `n` items that part `t` of `parts` takes.
+#[inline]
+pub fn range(n: usize, parts: usize, t: usize) -> Range<usize> {
+    let chunk = n.div_ceil(parts);
+    (t * chunk).min(n)..((t + 1) * chunk).min(n)
+}
+
+/// Runs `f(t, part)` for every part: on the current rayon pool when there is more
+/// than one, inline otherwise (so a one-thread run never touches a pool).
+pub fn each_part<P: Send, F: Fn(usize, &mut P) + Sync>(parts: &mut [P], f: F) {
+    if parts.len() == 1 {
+        f(0, &mut parts[0]);
+    } else {
+        parts.par_iter_mut().enumerate().for_each(|(t, p)| f(t, p));
+    }
+}
+
+/// A slice shared between the parts of a partitioned loop, each of which writes
+/// only the indices it owns (disjoint line ranges, or disjoint same-colour blocks).
+#[derive(Clone, Copy)]
+pub struct Shared<T> {
+    ptr: *mut T,
+    len: usize,
+}
+
+// SAFETY: a `Shared` is only used inside one partitioned loop whose parts write
+// disjoint indices (see each use); the borrow it came from outlives the loop.
+unsafe impl<T: Send> Send for Shared<T> {}
+unsafe impl<T: Send> Sync for Shared<T> {}
+
+impl<T> Shared<T> {
+    pub fn new(slice: &mut [T]) -> Shared<T> {
+        Shared { ptr: slice.as_mut_ptr(), len: slice.len() }
+    }
+
+    /// # Safety
+    /// No other part may access `range` while the returned slice lives.
+    #[inline]
+    #[allow(clippy::mut_from_ref)]
+    pub unsafe fn slice(&self, range: Range<usize>) -> &mut [T] {
+        debug_assert!(range.start <= range.end && range.end <= self.len);
+        std::slice::from_raw_parts_mut(self.ptr.add(range.start), range.end - range.start)
+    }
+
+    /// # Safety
+    /// No other part may access index `i` during the loop.
+    #[inline]
+    pub unsafe fn write(&self, i: usize, v: T) {
+        debug_assert!(i < self.len);
+        *self.ptr.add(i) = v;
+    }
+}
