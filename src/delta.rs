@@ -209,16 +209,30 @@ pub fn interpolate_velocity_parallel(grid: &Grid, stencils: &[Stencil], u: &[Vec
 #[inline]
 pub fn interpolate_one(ny: usize, nz: usize, s: &Stencil, u: &[Vec<f64>; 3]) -> [f64; 3] {
     let mut acc = [0.0; 3];
+    // the four z nodes are contiguous unless the stencil wraps
+    let z0 = s.iz[0] as usize;
+    let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
     for a in 0..4 {
         for b in 0..4 {
             let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
             let wab = s.wx[a] * s.wy[b];
-            for c in 0..4 {
-                let n = row + s.iz[c] as usize;
-                let w = wab * s.wz[c];
-                acc[0] += u[0][n] * w;
-                acc[1] += u[1][n] * w;
-                acc[2] += u[2][n] * w;
+            if contiguous {
+                let at = row + z0;
+                let (ux, uy, uz) = (&u[0][at..at + 4], &u[1][at..at + 4], &u[2][at..at + 4]);
+                for c in 0..4 {
+                    let w = wab * s.wz[c];
+                    acc[0] += ux[c] * w;
+                    acc[1] += uy[c] * w;
+                    acc[2] += uz[c] * w;
+                }
+            } else {
+                for c in 0..4 {
+                    let n = row + s.iz[c] as usize;
+                    let w = wab * s.wz[c];
+                    acc[0] += u[0][n] * w;
+                    acc[1] += u[1][n] * w;
+                    acc[2] += u[2][n] * w;
+                }
             }
         }
     }

@@ -103,7 +103,11 @@ impl FluidSolver {
             (Some(a), Some(b)) => a.get_scratch_len().max(b.get_scratch_len()),
             _ => 0,
         };
-        let fft_scratch_len = [&fft_x, &ifft_x, &fft_y, &ifft_y].iter().map(|p| p.get_inplace_scratch_len()).max().unwrap_or(0);
+        let fft_scratch_len = [&fft_x, &ifft_x, &fft_y, &ifft_y]
+            .iter()
+            .map(|p| p.get_inplace_scratch_len().max(p.get_outofplace_scratch_len()))
+            .max()
+            .unwrap_or(0);
         let zero = Complex64::new(0.0, 0.0);
         let parts = (0..threads.max(1))
             .map(|_| Part {
@@ -143,6 +147,7 @@ impl FluidSolver {
         let rho = self.rho;
         let rho_dt = rho / dt;
         let advect = self.advection != Advection::Off;
+        let momentum_conserving = self.advection == Advection::UpwindMomentumConserving;
         let fs = [Shared::new(&mut f[0]), Shared::new(&mut f[1]), Shared::new(&mut f[2])];
         let uu: &[Vec<f64>; 3] = u;
         // r = rho u/dt - rho A(u) + f, one z line (three components) at a time
@@ -159,13 +164,14 @@ impl FluidSolver {
                 let line = &mut lines[c][..nz];
                 if advect {
                     let a = &scratch[c][..nz];
-                    let mut sum = 0.0;
                     for k in 0..nz {
-                        sum += a[k];
                         line[k] = rho_dt * ul[k] - rho * a[k] + fl[k];
                         fl[k] = 0.0;
                     }
-                    sums[c] = sum;
+                    // a separate loop: the ordered sum would keep the one above scalar
+                    if momentum_conserving {
+                        sums[c] = a.iter().sum();
+                    }
                 } else {
                     for k in 0..nz {
                         line[k] = rho_dt * ul[k] + fl[k];
@@ -307,21 +313,27 @@ impl FluidSolver {
                 let plane = k * nx * ny..(k + 1) * nx * ny;
                 // SAFETY: kz planes are split between the parts
                 let (sx, sy, sz) = unsafe { (sp[0].slice(plane.clone()), sp[1].slice(plane.clone()), sp[2].slice(plane)) };
+                // d_x = g_x w_y w_z, d_y = w_x g_y w_z, d_z = w_x w_y g_z: the
+                // (j, k) factors once per row, the x factors from contiguous slices
+                let (gx, wx, lx) = (&s.g[0][..nx], &s.w[0][..nx], &s.lambda[0][..nx]);
                 for j in 0..ny {
+                    let row = j * nx..(j + 1) * nx;
+                    let (ax, ay, az) = (s.w[1][j] * s.w[2][k], s.g[1][j] * s.w[2][k], s.w[1][j] * s.g[2][k]);
+                    let lyz = s.lambda[1][j] + s.lambda[2][k];
+                    let (rx, ry, rz) = (&mut sx[row.clone()], &mut sy[row.clone()], &mut sz[row]);
                     for i in 0..nx {
-                        let n = j * nx + i;
-                        let d = s.d(i, j, k);
-                        let inv = norm / (rho_dt + mu * s.lambda(i, j, k));
+                        let d = [gx[i] * ax, wx[i] * ay, wx[i] * az];
+                        let inv = norm / (rho_dt + mu * (lx[i] + lyz));
                         let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                         if dd == 0.0 {
-                            sx[n] *= inv;
-                            sy[n] *= inv;
-                            sz[n] *= inv;
+                            rx[i] *= inv;
+                            ry[i] *= inv;
+                            rz[i] *= inv;
                         } else {
-                            let q = (sx[n] * d[0] + sy[n] * d[1] + sz[n] * d[2]) / dd;
-                            sx[n] = (sx[n] - q * d[0]) * inv;
-                            sy[n] = (sy[n] - q * d[1]) * inv;
-                            sz[n] = (sz[n] - q * d[2]) * inv;
+                            let q = (rx[i] * d[0] + ry[i] * d[1] + rz[i] * d[2]) / dd;
+                            rx[i] = (rx[i] - q * d[0]) * inv;
+                            ry[i] = (ry[i] - q * d[1]) * inv;
+                            rz[i] = (rz[i] - q * d[2]) * inv;
                         }
                     }
                 }
@@ -352,19 +364,21 @@ impl FluidSolver {
                 // SAFETY: kz planes are split between the parts
                 let plane = unsafe { spec.slice(k * plane_len..(k + 1) * plane_len) };
                 if forward {
-                    // (i, j) -> (j, i), then x lines
+                    // (i, j) -> (j, i), then x lines out of place, back into the spectrum
                     transpose(plane, &mut p.plane, nx, ny);
                     if nx > 1 {
-                        fx.process_with_scratch(&mut p.plane, &mut p.fft_scratch);
+                        fx.process_outofplace_with_scratch(&mut p.plane, plane, &mut p.fft_scratch);
+                    } else {
+                        plane.copy_from_slice(&p.plane);
                     }
-                    plane.copy_from_slice(&p.plane);
                 } else {
+                    // x lines out of place, then (j, i) -> (i, j) back into the spectrum
                     if nx > 1 {
-                        fx.process_with_scratch(plane, &mut p.fft_scratch);
+                        fx.process_outofplace_with_scratch(plane, &mut p.plane, &mut p.fft_scratch);
+                    } else {
+                        p.plane.copy_from_slice(plane);
                     }
-                    // (j, i) -> (i, j)
-                    transpose(plane, &mut p.plane, ny, nx);
-                    plane.copy_from_slice(&p.plane);
+                    transpose(&p.plane, plane, ny, nx);
                 }
             }
         };
