@@ -12,6 +12,7 @@ pub mod error;
 pub mod fluid;
 pub mod grid;
 pub mod pumping;
+pub mod report;
 pub mod scene;
 pub mod simulation;
 pub mod state;

@@ -1,0 +1,178 @@
+//! `tubepump`: run a scene, print a scene, benchmark the step.
+//! Usage is in `docs/cli.md`; the state file's layout in `docs/state.md`.
+
+use clap::{Args, Parser, Subcommand};
+use std::process::ExitCode;
+use tubepump::Scene;
+
+// A binary's root looks for modules beside itself; ours live in tubepump/.
+#[path = "tubepump/bench.rs"]
+mod bench;
+#[path = "tubepump/run.rs"]
+mod run;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "tubepump",
+    version,
+    about = "Valveless (Liebau) pumping in an open elastic tube: 3-D immersed boundary simulator"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scene to a given time; write diagnostics as CSV and the final state as JSON.
+    Run(run::RunArgs),
+    /// Print a scene as JSON (the input `run --scene FILE` takes), or list the built-ins.
+    Scene(SceneArgs),
+    /// Time the step, its six transforms and FFTW's; print a markdown table.
+    Bench(bench::BenchArgs),
+    /// One measurement of `bench`, in a process of its own (prints one JSON line).
+    #[command(hide = true)]
+    BenchOne(bench::BenchOneArgs),
+}
+
+#[derive(Args, Debug)]
+struct SceneArgs {
+    /// A built-in scene (paper, fast, circle) or a JSON scene file.
+    #[arg(required_unless_present_any = ["list", "keys"])]
+    name: Option<String>,
+    /// List the built-in scenes, one a line.
+    #[arg(long, conflicts_with = "keys")]
+    list: bool,
+    /// List the keys `--set` takes, one a line.
+    #[arg(long)]
+    keys: bool,
+    /// Change a parameter before printing (repeatable), as `run --set` does.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_key_value)]
+    set: Vec<(String, String)>,
+}
+
+/// `key=value` -> (key, value); the value is checked later by `Scene::set`.
+pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+        _ => Err(format!("`{s}` is not KEY=VALUE (e.g. --set frequency=4)")),
+    }
+}
+
+/// Loads a scene and applies the `--set` pairs in order; an error names the pair.
+pub fn load_scene(name: &str, set: &[(String, String)]) -> Result<Scene, String> {
+    let mut scene = Scene::load(name).map_err(|e| e.to_string())?;
+    for (k, v) in set {
+        scene.set(k, v).map_err(|e| format!("--set {k}={v}: {e}"))?;
+    }
+    Ok(scene)
+}
+
+fn scene_command(a: SceneArgs) -> Result<(), String> {
+    if a.list {
+        for name in Scene::BUILTIN {
+            println!("{name}");
+        }
+        return Ok(());
+    }
+    if a.keys {
+        let mut keys = Scene::keys();
+        keys.sort();
+        for k in keys {
+            println!("{k}");
+        }
+        return Ok(());
+    }
+    let scene = load_scene(a.name.as_deref().unwrap_or("paper"), &a.set)?;
+    println!("{}", scene.to_json());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    // `tubepump scene paper | head` should end quietly, as Unix tools do,
+    // rather than panic on a closed stdout.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Scene(a) => scene_command(a),
+        Command::Bench(a) => bench::bench(a),
+        Command::BenchOne(a) => bench::bench_one(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+    use std::path::PathBuf;
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn key_value_pairs_split_at_the_first_equals_sign() {
+        assert_eq!(parse_key_value("frequency=4").unwrap(), ("frequency".into(), "4".into()));
+        assert_eq!(parse_key_value(" dt = 0.002 ").unwrap(), ("dt".into(), "0.002".into()));
+        assert_eq!(parse_key_value("mixing_cells=[4,4,32]").unwrap().1, "[4,4,32]");
+        assert_eq!(parse_key_value("name=a=b").unwrap(), ("name".into(), "a=b".into()));
+        assert!(parse_key_value("frequency").is_err());
+        assert!(parse_key_value("=4").is_err());
+    }
+
+    #[test]
+    fn run_takes_the_documented_options() {
+        let cli = Cli::try_parse_from([
+            "tubepump", "run", "--scene", "fast", "--t-end", "2", "--set", "frequency=4", "--set", "dt=0.002",
+            "--csv", "out.csv", "--every", "5", "--save-state", "s.json", "--quiet",
+        ])
+        .unwrap();
+        let Command::Run(a) = cli.command else { panic!("not run") };
+        assert_eq!(a.scene, "fast");
+        assert_eq!(a.t_end, Some(2.0));
+        assert_eq!(a.set, vec![("frequency".into(), "4".into()), ("dt".into(), "0.002".into())]);
+        assert_eq!(a.csv, Some(PathBuf::from("out.csv")));
+        assert_eq!(a.every, 5);
+        assert_eq!(a.save_state, Some(PathBuf::from("s.json")));
+        assert!(a.quiet);
+    }
+
+    #[test]
+    fn run_needs_an_end_and_a_positive_every() {
+        assert!(Cli::try_parse_from(["tubepump", "run", "--scene", "fast"]).is_err());
+        assert!(Cli::try_parse_from(["tubepump", "run", "--t-end", "1", "--steps", "3"]).is_err());
+        assert!(Cli::try_parse_from(["tubepump", "run", "--t-end", "1", "--every", "0"]).is_err());
+        assert!(Cli::try_parse_from(["tubepump", "run", "--steps", "3"]).is_ok());
+    }
+
+    #[test]
+    fn bench_lists_split_at_commas() {
+        let cli = Cli::try_parse_from(["tubepump", "bench", "--scenes", "fast,paper", "--threads", "1,2,4", "--steps", "7"])
+            .unwrap();
+        let Command::Bench(a) = cli.command else { panic!("not bench") };
+        assert_eq!(a.scenes, ["fast", "paper"]);
+        assert_eq!(a.threads, [1, 2, 4]);
+        assert_eq!(a.steps, 7);
+    }
+
+    #[test]
+    fn a_bad_set_names_the_key() {
+        let e = load_scene("fast", &[("d".into(), "1.5".into())]).unwrap_err();
+        assert!(e.contains("`d`") && e.contains("d=1.5"), "{e}");
+        let e = load_scene("fast", &[("bogus".into(), "1".into())]).unwrap_err();
+        assert!(e.contains("bogus"), "{e}");
+        assert!(load_scene("no-such-scene", &[]).is_err());
+    }
+}

@@ -1,0 +1,167 @@
+//! The command line as a user meets it: the built binary, its exit codes, its
+//! files (docs/cli.md, docs/state.md).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use tubepump::{Scene, State};
+
+fn tubepump(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tubepump")).args(args).output().expect("the binary starts")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// A fresh path in cargo's scratch folder for integration tests.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    let _ = std::fs::remove_file(&p);
+    p
+}
+
+fn ok(out: &Output) {
+    assert!(out.status.success(), "exit {:?}\nstdout:\n{}\nstderr:\n{}", out.status, text(&out.stdout), text(&out.stderr));
+}
+
+#[test]
+fn scene_paper_prints_json_that_round_trips() {
+    let out = tubepump(&["scene", "paper"]);
+    ok(&out);
+    let printed = Scene::from_json(&text(&out.stdout)).expect("valid scene JSON");
+    assert_eq!(printed, Scene::paper());
+    assert_eq!(Scene::from_json(&printed.to_json()).unwrap(), printed);
+    // and the file it prints is a scene `run --scene FILE` and `scene FILE` take
+    let file = scratch("paper.json");
+    std::fs::write(&file, &out.stdout).unwrap();
+    let again = tubepump(&["scene", file.to_str().unwrap()]);
+    ok(&again);
+    assert_eq!(again.stdout, out.stdout);
+}
+
+#[test]
+fn scene_list_names_the_builtins_and_set_changes_the_printed_scene() {
+    let out = tubepump(&["scene", "--list"]);
+    ok(&out);
+    assert_eq!(text(&out.stdout).lines().collect::<Vec<_>>(), ["paper", "fast", "circle"]);
+    let out = tubepump(&["scene", "fast", "--set", "frequency=2.5", "--set", "dt=0.002"]);
+    ok(&out);
+    let s = Scene::from_json(&text(&out.stdout)).unwrap();
+    assert_eq!((s.frequency, s.dt), (2.5, 0.002));
+}
+
+#[test]
+fn a_bad_set_exits_non_zero_with_a_message_naming_the_key() {
+    for (pair, key) in [("d=1.5", "`d`"), ("duty=0", "`d`"), ("dt=-1", "`dt`"), ("kappa_zz=3", "kappa_zz"), ("Nx=abc", "`Nx`")] {
+        let out = tubepump(&["run", "--scene", "fast", "--t-end", "0.02", "--set", pair, "--quiet"]);
+        assert!(!out.status.success(), "{pair} was accepted");
+        let err = text(&out.stderr);
+        assert!(err.contains(key), "{pair}: {err}");
+        assert!(err.contains(pair), "{pair}: the message should quote the pair: {err}");
+        assert!(out.stdout.is_empty(), "{pair}: no summary on error");
+    }
+    let out = tubepump(&["run", "--scene", "no_such_scene", "--t-end", "1"]);
+    assert!(!out.status.success());
+    assert!(text(&out.stderr).contains("no_such_scene"));
+}
+
+/// The header's column names, each `name [unit]`, and the rows as numbers.
+fn read_csv(path: &PathBuf) -> (Vec<String>, Vec<Vec<f64>>) {
+    let body = std::fs::read_to_string(path).expect("the CSV was written");
+    let mut lines = body.lines();
+    let header: Vec<String> = lines.next().expect("a header").split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap_or_else(|_| panic!("`{x}` is not a number"))).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn a_short_run_writes_a_csv_with_units_and_finite_rows() {
+    let csv = scratch("short.csv");
+    let out = tubepump(&["run", "--scene", "fast", "--t-end", "0.02", "--csv", csv.to_str().unwrap(), "--quiet"]);
+    ok(&out);
+    let (header, rows) = read_csv(&csv);
+    for h in &header {
+        let (name, unit) = h.split_once(" [").unwrap_or_else(|| panic!("`{h}` has no unit"));
+        assert!(!name.is_empty() && unit.ends_with(']') && unit.len() > 1, "{h}");
+    }
+    assert_eq!(header[0], "t [s]");
+    assert!(header.iter().any(|h| h == "flux_z20 [cm3/s]"), "{header:?}");
+    assert!(header.iter().any(|h| h == "mean_flux_z20 [cm3/s]"), "{header:?}");
+    assert_eq!(rows.len(), 5, "0.02 s in steps of 0.004 s");
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        assert!(r.iter().all(|x| x.is_finite()), "{r:?}");
+    }
+    let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    assert!(t.windows(2).all(|w| w[1] > w[0]), "{t:?}");
+    assert!((t[4] - 0.02).abs() < 1e-12, "{t:?}");
+    let steps: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(steps, [1.0, 2.0, 3.0, 4.0, 5.0]);
+    let summary = text(&out.stdout);
+    for what in ["net flow", "cycle mean flow", "wall displacement", "volume change", "wall time", "ms/step"] {
+        assert!(summary.contains(what), "summary lacks {what}:\n{summary}");
+    }
+}
+
+#[test]
+fn every_k_writes_every_kth_step_and_the_last() {
+    let csv = scratch("every.csv");
+    let out = tubepump(&["run", "--scene", "fast", "--steps", "5", "--every", "2", "--csv", csv.to_str().unwrap(), "-q"]);
+    ok(&out);
+    let (_, rows) = read_csv(&csv);
+    let steps: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(steps, [2.0, 4.0, 5.0]);
+}
+
+#[test]
+fn save_state_writes_json_with_the_documented_fields() {
+    let path = scratch("state.json");
+    let out = tubepump(&["run", "--scene", "fast", "--steps", "3", "--save-state", path.to_str().unwrap(), "-q"]);
+    ok(&out);
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).expect("JSON");
+    let fast = Scene::fast();
+    // docs/state.md, "Fields"
+    for key in [
+        "version", "nx", "ny", "nz", "t", "step", "phase", "frequency", "amplitude", "duty", "u", "points", "tracers",
+        "diagnostics", "cycle_marks",
+    ] {
+        assert!(v.get(key).is_some(), "state lacks `{key}`");
+    }
+    assert_eq!((v["nx"].as_u64(), v["ny"].as_u64(), v["nz"].as_u64()), (Some(16), Some(16), Some(128)));
+    assert_eq!(v["step"].as_u64(), Some(3));
+    assert!((v["t"].as_f64().unwrap() - 3.0 * fast.dt).abs() < 1e-15);
+    let u = v["u"].as_array().expect("u is an array");
+    assert_eq!(u.len(), 3, "three velocity components");
+    for c in u {
+        let c = c.as_array().unwrap();
+        assert_eq!(c.len(), 16 * 16 * 128);
+        assert!(c.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)));
+    }
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), fast.m1 * fast.m2, "M1 x M2 tube points");
+    assert!(points.iter().all(|p| p.as_array().is_some_and(|p| p.len() == 3)));
+    assert_eq!(v["tracers"].as_array().map(Vec::len), Some(0), "no tracers without mixing");
+    for key in ["t", "step", "flux", "mean_flux", "station_z", "volume0"] {
+        assert!(v["diagnostics"].get(key).is_some(), "diagnostics lack `{key}`");
+    }
+    // and it reads back as the core's State
+    let s: State = serde_json::from_value(v).unwrap();
+    assert_eq!(s.u[2].len(), 16 * 16 * 128);
+}
+
+#[test]
+fn a_run_restored_from_a_saved_state_ends_where_an_unbroken_run_ends() {
+    let (a, b, c) = (scratch("first3.json"), scratch("then2.json"), scratch("all5.json"));
+    ok(&tubepump(&["run", "--scene", "fast", "--steps", "3", "--save-state", a.to_str().unwrap(), "-q"]));
+    ok(&tubepump(&[
+        "run", "--scene", "fast", "--steps", "2", "--restore-state", a.to_str().unwrap(), "--save-state",
+        b.to_str().unwrap(), "-q",
+    ]));
+    ok(&tubepump(&["run", "--scene", "fast", "--steps", "5", "--save-state", c.to_str().unwrap(), "-q"]));
+    let read = |p: &PathBuf| -> State { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    assert_eq!(read(&b), read(&c));
+}
