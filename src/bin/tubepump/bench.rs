@@ -95,12 +95,10 @@ pub fn peak_rss_kib() -> Option<u64> {
 }
 
 /// The step's six transforms on the simulation's own buffers, or why not.
+/// (Kept as a `Result` so that a core without it can say so in the table.)
 fn run_transforms(sim: &mut Simulation) -> Result<(), String> {
-    // TODO(core): enable these two lines once main has `Simulation::run_transforms_only`:
-    // sim.run_transforms_only();
-    // return Ok(());
-    let _ = sim;
-    Err("n/a (core lacks run_transforms_only)".into())
+    sim.run_transforms_only();
+    Ok(())
 }
 
 pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {

@@ -156,7 +156,7 @@ pub fn run(a: RunArgs) -> Result<(), String> {
     let scene = crate::load_scene(&a.scene, &a.set)?;
     let dim = Dimension::of(&scene);
     // Open the outputs first, so that a bad path fails before the run does.
-    let mut csv_file = match &a.csv {
+    let csv_file = match &a.csv {
         Some(p) => Some(create(p, "CSV")?),
         None => None,
     };
@@ -171,8 +171,13 @@ pub fn run(a: RunArgs) -> Result<(), String> {
         (None, None) => unreachable!("clap requires --t-end or --steps"),
     };
 
+    // The columns follow the stations and tracers, which the simulation knows
+    // from the start; the header is written before the first step.
+    let mut csv = match csv_file {
+        Some(out) => Some(CsvReport::new(out, sim.diagnostics(), dim).map_err(|e| e.to_string())?),
+        None => None,
+    };
     let pb = progress_bar(n, a.quiet);
-    let mut csv: Option<CsvReport<BufWriter<File>>> = None;
     let mut stepping = Duration::ZERO;
     let mut outcome = Ok(());
     for i in 1..=n {
@@ -192,13 +197,8 @@ pub fn run(a: RunArgs) -> Result<(), String> {
             outcome = Err(e.to_string());
             break;
         }
-        if csv_file.is_some() && (d.step % a.every == 0 || i == n) {
-            if csv.is_none() {
-                // Columns from the first stepped diagnostics (stations, tracers).
-                let out = csv_file.take().expect("checked above");
-                csv = Some(CsvReport::new(out, d, dim).map_err(|e| e.to_string())?);
-            }
-            if let Err(e) = csv.as_mut().expect("created above").write(d) {
+        if d.step % a.every == 0 || i == n {
+            if let Some(Err(e)) = csv.as_mut().map(|c| c.write(d)) {
                 outcome = Err(e.to_string());
                 break;
             }
