@@ -165,3 +165,24 @@ fn a_run_restored_from_a_saved_state_ends_where_an_unbroken_run_ends() {
     let read = |p: &PathBuf| -> State { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
     assert_eq!(read(&b), read(&c));
 }
+
+#[test]
+fn an_unstable_run_exits_non_zero_saying_so_and_writes_no_nan_rows() {
+    let csv = scratch("unstable.csv");
+    let state = scratch("unstable.json");
+    // fast holds dt = 0.012 and blew up at 0.016 (METHOD.md section 8): 0.03 fails within a few steps
+    let out = tubepump(&[
+        "run", "--scene", "fast", "--t-end", "0.6", "--set", "dt=0.03", "--csv", csv.to_str().unwrap(), "--save-state",
+        state.to_str().unwrap(), "-q",
+    ]);
+    assert!(!out.status.success(), "an unstable run succeeded:\n{}", text(&out.stdout));
+    let err = text(&out.stderr);
+    assert!(err.contains("unstable") && err.contains("dt"), "{err}");
+    let (header, rows) = read_csv(&csv);
+    assert!(rows.len() < 20, "the run should stop at the blow-up");
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        assert!(r.iter().all(|x| x.is_finite()), "{r:?}");
+    }
+    assert!(!state.exists(), "no state is written for a failed run");
+}

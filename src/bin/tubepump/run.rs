@@ -203,11 +203,12 @@ pub fn run(a: RunArgs) -> Result<(), String> {
                 break;
             }
         }
-        pb.set_position(i);
         if !pb.is_hidden() {
+            // message first: a redraw at set_position shows both of step i
             let ms = 1e3 * stepping.as_secs_f64() / i as f64;
             pb.set_message(format!("t = {:.4} s  {} ms/step", d.t, sig(ms)));
         }
+        pb.set_position(i);
     }
     pb.finish_and_clear();
     // What was written stays: the rows up to the last good step.
