@@ -250,6 +250,13 @@ fn cpu_model() -> String {
 }
 
 pub fn bench(a: BenchArgs) -> Result<(), String> {
+    // Fail early and clearly on a bad scene, --set or thread count, before any child runs.
+    for scene in &a.scenes {
+        crate::load_scene(scene, &a.set)?;
+    }
+    if let Some(bad) = a.threads.iter().find(|&&t| t == 0 || t > 1024) {
+        return Err(format!("--threads {bad}: allowed 1 to 1024"));
+    }
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this executable: {e}"))?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     println!(
@@ -267,8 +274,6 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
     };
     let mut failures = Vec::new();
     for scene in &a.scenes {
-        // Fail early and clearly on a bad scene or --set, before any child runs.
-        crate::load_scene(scene, &a.set)?;
         for &threads in &a.threads {
             let mut cmd = Command::new(&exe);
             cmd.args(["bench-one", "--scene", scene, "--threads", &threads.to_string()]);
@@ -290,7 +295,8 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
                 }
                 _ => {
                     let err = String::from_utf8_lossy(&out.stderr);
-                    let why = err.lines().last().unwrap_or("no message").trim().to_string();
+                    let why = err.lines().last().unwrap_or("no message").trim();
+                    let why = why.strip_prefix("error: ").unwrap_or(why).to_string();
                     println!("| {scene} | | {threads} | failed: {} | | | | | |", why.replace('|', "/"));
                     failures.push(format!("{scene} with {threads} threads: {why}"));
                 }
