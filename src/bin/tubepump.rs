@@ -46,9 +46,38 @@ struct SceneArgs {
     /// List the keys `--set` takes, one a line.
     #[arg(long)]
     keys: bool,
-    /// Change a parameter before printing (repeatable), as `run --set` does.
+    #[command(flatten)]
+    changes: Changes,
+}
+
+/// Changes to a scene, shared by every command that loads one.
+#[derive(Args, Debug, Clone, Default, PartialEq)]
+pub struct Changes {
+    /// Change a scene parameter (repeatable, applied in order): any JSON key of
+    /// the scene (`tubepump scene --keys`), or frequency / amplitude / duty.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_key_value)]
-    set: Vec<(String, String)>,
+    pub set: Vec<(String, String)>,
+    /// Then put the scene on a grid FACTOR times finer (Nx, Ny, Nz, M1, M2 - 1
+    /// scaled, dt divided by FACTOR; box and physics kept): `--refine 2` turns
+    /// fast into paper's resolution.
+    #[arg(long, value_name = "FACTOR")]
+    pub refine: Option<f64>,
+}
+
+impl Changes {
+    /// The options again, for a child process.
+    pub fn to_args(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        for (k, val) in &self.set {
+            v.push("--set".to_string());
+            v.push(format!("{k}={val}"));
+        }
+        if let Some(f) = self.refine {
+            v.push("--refine".into());
+            v.push(f.to_string());
+        }
+        v
+    }
 }
 
 /// `key=value` -> (key, value); the value is checked later by `Scene::set`.
@@ -59,11 +88,15 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
     }
 }
 
-/// Loads a scene and applies the `--set` pairs in order; an error names the pair.
-pub fn load_scene(name: &str, set: &[(String, String)]) -> Result<Scene, String> {
+/// Loads a scene, applies the `--set` pairs in order, then `--refine`; an
+/// error names the pair or the option.
+pub fn load_scene(name: &str, changes: &Changes) -> Result<Scene, String> {
     let mut scene = Scene::load(name).map_err(|e| e.to_string())?;
-    for (k, v) in set {
+    for (k, v) in &changes.set {
         scene.set(k, v).map_err(|e| format!("--set {k}={v}: {e}"))?;
+    }
+    if let Some(f) = changes.refine {
+        scene = scene.refined(f).map_err(|e| format!("--refine {f}: {e}"))?;
     }
     Ok(scene)
 }
@@ -83,7 +116,7 @@ fn scene_command(a: SceneArgs) -> Result<(), String> {
         }
         return Ok(());
     }
-    let scene = load_scene(a.name.as_deref().unwrap_or("paper"), &a.set)?;
+    let scene = load_scene(a.name.as_deref().unwrap_or("paper"), &a.changes)?;
     println!("{}", scene.to_json());
     Ok(())
 }
@@ -142,7 +175,7 @@ mod tests {
         let Command::Run(a) = cli.command else { panic!("not run") };
         assert_eq!(a.scene, "fast");
         assert_eq!(a.t_end, Some(2.0));
-        assert_eq!(a.set, vec![("frequency".into(), "4".into()), ("dt".into(), "0.002".into())]);
+        assert_eq!(a.changes.set, vec![("frequency".into(), "4".into()), ("dt".into(), "0.002".into())]);
         assert_eq!(a.csv, Some(PathBuf::from("out.csv")));
         assert_eq!(a.every, 5);
         assert_eq!(a.save_state, Some(PathBuf::from("s.json")));
@@ -169,10 +202,22 @@ mod tests {
 
     #[test]
     fn a_bad_set_names_the_key() {
-        let e = load_scene("fast", &[("d".into(), "1.5".into())]).unwrap_err();
+        let set = |k: &str, v: &str| Changes { set: vec![(k.into(), v.into())], refine: None };
+        let e = load_scene("fast", &set("d", "1.5")).unwrap_err();
         assert!(e.contains("`d`") && e.contains("d=1.5"), "{e}");
-        let e = load_scene("fast", &[("bogus".into(), "1".into())]).unwrap_err();
+        let e = load_scene("fast", &set("bogus", "1")).unwrap_err();
         assert!(e.contains("bogus"), "{e}");
-        assert!(load_scene("no-such-scene", &[]).is_err());
+        assert!(load_scene("no-such-scene", &Changes::default()).is_err());
+    }
+
+    #[test]
+    fn refine_two_puts_fast_on_the_paper_grid_after_the_sets() {
+        let c = Changes { set: vec![("frequency".into(), "2".into())], refine: Some(2.0) };
+        let s = load_scene("fast", &c).unwrap();
+        let p = Scene::paper();
+        assert_eq!((s.nx, s.ny, s.nz, s.m1, s.m2, s.dt, s.frequency), (p.nx, p.ny, p.nz, p.m1, p.m2, 0.002, 2.0));
+        assert!(load_scene("fast", &Changes { refine: Some(0.0), ..c.clone() }).unwrap_err().contains("--refine"));
+        let args = c.to_args();
+        assert_eq!(args, ["--set", "frequency=2", "--refine", "2"]);
     }
 }

@@ -25,9 +25,9 @@ pub struct BenchArgs {
     /// Worker thread counts, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
-    /// Change a scene parameter of every scene (repeatable), as in `run`.
-    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = crate::parse_key_value)]
-    pub set: Vec<(String, String)>,
+    /// Changes to every scene, as in `run`.
+    #[command(flatten)]
+    pub changes: crate::Changes,
     /// Also write the raw measurements (every step time) as JSON lines here.
     #[arg(long, value_name = "FILE")]
     pub json: Option<std::path::PathBuf>,
@@ -43,8 +43,8 @@ pub struct BenchOneArgs {
     pub steps: u64,
     #[arg(long)]
     pub warmup: u64,
-    #[arg(long = "set", value_parser = crate::parse_key_value)]
-    pub set: Vec<(String, String)>,
+    #[command(flatten)]
+    pub changes: crate::Changes,
 }
 
 /// One measurement: what `bench-one` prints as a JSON line.
@@ -102,7 +102,7 @@ fn run_transforms(sim: &mut Simulation) -> Result<(), String> {
 }
 
 pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
-    let mut scene = crate::load_scene(&a.scene, &a.set)?;
+    let mut scene = crate::load_scene(&a.scene, &a.changes)?;
     scene.set("threads", &a.threads.to_string()).map_err(|e| e.to_string())?;
     // Whether the core sizes its own pool from `threads` or uses the global
     // one, both see the same count.
@@ -252,7 +252,7 @@ fn cpu_model() -> String {
 pub fn bench(a: BenchArgs) -> Result<(), String> {
     // Fail early and clearly on a bad scene, --set or thread count, before any child runs.
     for scene in &a.scenes {
-        crate::load_scene(scene, &a.set)?;
+        crate::load_scene(scene, &a.changes)?;
     }
     if let Some(bad) = a.threads.iter().find(|&&t| t == 0 || t > 1024) {
         return Err(format!("--threads {bad}: allowed 1 to 1024"));
@@ -278,9 +278,7 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
             let mut cmd = Command::new(&exe);
             cmd.args(["bench-one", "--scene", scene, "--threads", &threads.to_string()]);
             cmd.args(["--steps", &a.steps.to_string(), "--warmup", &a.warmup.to_string()]);
-            for (k, v) in &a.set {
-                cmd.arg("--set").arg(format!("{k}={v}"));
-            }
+            cmd.args(a.changes.to_args());
             let out = cmd.output().map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
             let stdout = String::from_utf8_lossy(&out.stdout);
             let parsed = stdout.lines().rev().find_map(|l| serde_json::from_str::<BenchResult>(l).ok());

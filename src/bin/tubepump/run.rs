@@ -22,10 +22,8 @@ pub struct RunArgs {
     /// Run this many steps of the scene's dt instead of to --t-end.
     #[arg(long, value_name = "N")]
     pub steps: Option<u64>,
-    /// Change a scene parameter (repeatable): any JSON key of the scene
-    /// (`tubepump scene --keys`), or frequency / amplitude / duty.
-    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = crate::parse_key_value)]
-    pub set: Vec<(String, String)>,
+    #[command(flatten)]
+    pub changes: crate::Changes,
     /// Write the diagnostics as CSV to this file (header with units, see docs/cli.md).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -133,8 +131,12 @@ pub fn summary(scene: &Scene, d: &Diagnostics, steps: u64, wall: Duration, stepp
     match (d.station_z.last(), d.mean_flux.last(), d.cycle_mean_flux.last()) {
         (Some(z), Some(mean), Some(cycle)) => {
             line("net flow", format!("{} cm3/s  (right end z = {} cm, (1/t) int_0^t Q dt)", sig(*mean), sig(*z)));
-            let cyc = if d.cycles > 0 { format!("{} cm3/s", sig(*cycle)) } else { "n/a (no complete cycle yet)".into() };
-            line("cycle mean flow", format!("{cyc}  (right end, last complete cycle)"));
+            let cyc = if d.cycles > 0 {
+                format!("{} cm3/s  (right end, last complete cycle)", sig(*cycle))
+            } else {
+                "n/a (no complete forcing cycle yet)".into()
+            };
+            line("cycle mean flow", cyc);
         }
         _ => line("net flow", "n/a (the scene has no flux stations)".into()),
     }
@@ -153,7 +155,7 @@ pub fn summary(scene: &Scene, d: &Diagnostics, steps: u64, wall: Duration, stepp
 
 pub fn run(a: RunArgs) -> Result<(), String> {
     let wall = Instant::now();
-    let scene = crate::load_scene(&a.scene, &a.set)?;
+    let scene = crate::load_scene(&a.scene, &a.changes)?;
     let dim = Dimension::of(&scene);
     // Open the outputs first, so that a bad path fails before the run does.
     let csv_file = match &a.csv {
