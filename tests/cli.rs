@@ -186,3 +186,14 @@ fn an_unstable_run_exits_non_zero_saying_so_and_writes_no_nan_rows() {
     }
     assert!(!state.exists(), "no state is written for a failed run");
 }
+
+#[test]
+fn refine_puts_a_scene_on_a_finer_grid() {
+    let out = tubepump(&["scene", "fast", "--refine", "2"]);
+    ok(&out);
+    let s = Scene::from_json(&text(&out.stdout)).unwrap();
+    let p = Scene::paper();
+    assert_eq!((s.nx, s.ny, s.nz, s.m1, s.m2, s.dt), (p.nx, p.ny, p.nz, p.m1, p.m2, p.dt * 2.0));
+    let out = tubepump(&["scene", "fast", "--refine", "0"]);
+    assert!(!out.status.success() && text(&out.stderr).contains("--refine"));
+}

@@ -16,7 +16,8 @@ pub struct BenchArgs {
     /// Scenes to time, comma separated (built-ins or JSON files).
     #[arg(long, value_delimiter = ',', default_value = "fast,paper")]
     pub scenes: Vec<String>,
-    /// Timed steps (and transform runs) per measurement; the medians are reported.
+    /// Timed steps per measurement (the transforms, ours and FFTW's, are timed
+    /// max(N, 50) times); the medians are reported.
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..))]
     pub steps: u64,
     /// Untimed steps first.
@@ -55,13 +56,13 @@ pub struct BenchResult {
     pub threads: usize,
     /// wall time of each timed step, ms
     pub step_ms: Vec<f64>,
-    /// wall time of each timed `run_transforms_only`, ms; empty when the core lacks it
+    /// wall time of each timed `run_transforms_only` (max(steps, 50) runs), ms; empty when the core lacks it
     pub transforms_ms: Vec<f64>,
     /// why there is no transform timing
     pub transforms_note: Option<String>,
     /// VmHWM after the steps, before FFTW is planned, KiB
     pub peak_rss_kib: Option<u64>,
-    /// FFTW (FFTW_MEASURE, one thread): each timed run of 3 r2c + 3 c2r, ms
+    /// FFTW (FFTW_MEASURE, one thread): each timed run of 3 r2c + 3 c2r (max(steps, 50) runs), ms
     pub fftw_ms: Vec<f64>,
     /// why there is no FFTW timing
     pub fftw_note: Option<String>,
@@ -118,12 +119,14 @@ pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
         sim.step().map_err(|e| e.to_string())?;
         step_ms.push(1e3 * t.elapsed().as_secs_f64());
     }
+    // The transforms are short and noisy alone: at least 50 timed runs.
+    let reps = a.steps.max(50) as usize;
     let mut transforms_ms = Vec::new();
     let mut transforms_note = None;
     match run_transforms(&mut sim) {
         Err(why) => transforms_note = Some(why),
         Ok(()) => {
-            for _ in 0..a.steps {
+            for _ in 0..reps {
                 let t = Instant::now();
                 run_transforms(&mut sim)?;
                 transforms_ms.push(1e3 * t.elapsed().as_secs_f64());
@@ -131,7 +134,7 @@ pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
         }
     }
     let peak_rss_kib = peak_rss_kib();
-    let (fftw_ms, fftw_note) = match fftw_six_transforms_ms(grid, a.steps.max(5) as usize) {
+    let (fftw_ms, fftw_note) = match fftw_six_transforms_ms(grid, reps) {
         Ok(v) => (v, None),
         Err(why) => (Vec::new(), Some(why)),
     };
