@@ -262,13 +262,17 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
     }
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this executable: {e}"))?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let command: Vec<String> = std::env::args().skip(1).collect();
     println!(
-        "tubepump bench: {} timed steps after {} warm-up steps, medians; {} ({} cores available); FFTW {}\n",
+        "`tubepump {}`: medians of {} timed steps after {} warm-up steps and of {} timed transform runs; \
+         {} ({} cores available); FFTW {}\n",
+        command.join(" "),
         a.steps,
         a.warmup,
+        a.steps.max(50),
         cpu_model(),
         cores,
-        if cfg!(feature = "fftw") { "linked (system libfftw3)" } else { "not built in" }
+        if cfg!(feature = "fftw") { "linked (system libfftw3, FFTW_MEASURE, 1 thread)" } else { "not built in" }
     );
     println!("{TABLE_HEADER}");
     let mut json = match &a.json {
