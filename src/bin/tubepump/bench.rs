@@ -60,7 +60,7 @@ pub struct BenchResult {
     pub transforms_ms: Vec<f64>,
     /// why there is no transform timing
     pub transforms_note: Option<String>,
-    /// VmHWM after the steps, before FFTW is planned, KiB
+    /// VmHWM after the steps, before the transform runs and FFTW, KiB
     pub peak_rss_kib: Option<u64>,
     /// FFTW (FFTW_MEASURE, one thread): each timed run of 3 r2c + 3 c2r (max(steps, 50) runs), ms
     pub fftw_ms: Vec<f64>,
@@ -119,6 +119,9 @@ pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
         sim.step().map_err(|e| e.to_string())?;
         step_ms.push(1e3 * t.elapsed().as_secs_f64());
     }
+    // Before the transforms: the core allocates a sink for them on first use,
+    // which a run does not have.
+    let peak_rss_kib = peak_rss_kib();
     // The transforms are short and noisy alone: at least 50 timed runs.
     let reps = a.steps.max(50) as usize;
     let mut transforms_ms = Vec::new();
@@ -133,7 +136,6 @@ pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
             }
         }
     }
-    let peak_rss_kib = peak_rss_kib();
     let (fftw_ms, fftw_note) = match fftw_six_transforms_ms(grid, reps) {
         Ok(v) => (v, None),
         Err(why) => (Vec::new(), Some(why)),
