@@ -13,6 +13,7 @@ pub mod fluid;
 pub mod grid;
 pub mod parallel;
 pub mod pumping;
+pub mod report;
 pub mod scene;
 pub mod simulation;
 pub mod state;
