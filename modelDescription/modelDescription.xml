@@ -1,0 +1,364 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  TubePump: the FMI 2.0 co-simulation interface of tubepump.
+
+  This file is the single source of truth for the FMU's variables: build.rs reads
+  it (quick-xml + serde) and generates the Rust variable table that src/model.rs
+  binds to a Simulation, and scripts/gen_docs.py generates documentation/index.html
+  from it. Change the guid when the interface changes.
+
+  Parameters left at their start value take the chosen scene's value; the start
+  values are those of the built-in scene `paper`. After initialization the
+  calculated parameters (scene_json, h, substep_max, ...) say what is in use.
+-->
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="TubePump"
+  guid="{8f3c6a52-2b7e-4d1a-9c4e-5a1f0b7d3e21}"
+  description="Valveless (Liebau) pumping in an open elastic tube immersed in a viscous fluid: 3-D volume-conserved immersed boundary method. Inputs: forcing frequency, amplitude, duty; outputs: net flow, wall displacement and the other diagnostics."
+  author="tubepump developers"
+  version="0.1.0"
+  license="MIT OR Apache-2.0"
+  generationTool="tubepump (hand-written modelDescription.xml)"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+
+  <CoSimulation
+    modelIdentifier="TubePump"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+
+  <UnitDefinitions>
+    <Unit name="cm"><BaseUnit m="1" factor="0.01"/></Unit>
+    <Unit name="cm2"><BaseUnit m="2" factor="0.0001"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
+    <Unit name="cm/s"><BaseUnit m="1" s="-1" factor="0.01"/></Unit>
+    <Unit name="cm3/s"><BaseUnit m="3" s="-1" factor="1e-06"/></Unit>
+    <Unit name="g/cm3"><BaseUnit kg="1" m="-3" factor="1000"/></Unit>
+    <Unit name="g/(cm.s)"><BaseUnit kg="1" m="-1" s="-1" factor="0.1"/></Unit>
+    <Unit name="dyne/cm2"><BaseUnit kg="1" m="-1" s="-2" factor="0.1"/></Unit>
+    <Unit name="dyne/cm3"><BaseUnit kg="1" m="-2" s="-2" factor="10"/></Unit>
+    <Unit name="g/s2"><BaseUnit kg="1" s="-2" factor="0.001"/></Unit>
+    <Unit name="g.cm2/s2"><BaseUnit kg="1" m="2" s="-2" factor="1e-07"/></Unit>
+    <Unit name="erg"><BaseUnit kg="1" m="2" s="-2" factor="1e-07"/></Unit>
+    <Unit name="erg/s"><BaseUnit kg="1" m="2" s="-3" factor="1e-07"/></Unit>
+  </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings (on by default)"/>
+    <Category name="logStatusDiscard" description="Refused inputs and discarded steps (on by default)"/>
+    <Category name="logStatusError" description="Errors: bad values, calls in the wrong state (on by default)"/>
+    <Category name="logStatusFatal" description="Fatal errors: a caught panic (on by default)"/>
+    <Category name="logEvents" description="Initialization, step retries with halved substeps, state restores (with loggingOn)"/>
+    <Category name="logCalls" description="Every FMI function call (with loggingOn)"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.01"/>
+
+  <ModelVariables>
+    <!-- 1 .. 3: inputs, the forcing (paper section 2) -->
+    <ScalarVariable name="frequency" valueReference="1" causality="input" variability="continuous"
+      description="Forcing frequency f; 0 stops the pump. Left at its start value until initialization: the scene's f.">
+      <Real unit="Hz" start="4" min="0" max="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="amplitude" valueReference="2" causality="input" variability="continuous"
+      description="Compression depth a of the pumping section, 0 to the tube radius R (0.8 cm in the built-in scenes; see tube_radius). Left at its start value until initialization: the scene's a.">
+      <Real unit="cm" start="0.64" min="0" max="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="duty" valueReference="3" causality="input" variability="continuous"
+      description="Compression duration as a fraction of the period, above 0 up to 1. Left at its start value until initialization: the scene's d.">
+      <Real start="0.5" min="0" max="1"/>
+    </ScalarVariable>
+
+    <!-- 10 .. 42: outputs, the diagnostics after the last step (METHOD.md section 7) -->
+    <ScalarVariable name="net_flow" valueReference="10" causality="output" variability="continuous" initial="calculated"
+      description="Instantaneous lumen flux Q at the right end of the tube (the last station), positive = +z">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="mean_net_flow" valueReference="11" causality="output" variability="continuous" initial="calculated"
+      description="The paper's net flow: time average (1/t) int_0^t Q dt at the right end since the start">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_net_flow" valueReference="12" causality="output" variability="continuous" initial="calculated"
+      description="Mean flux at the right end over the last complete forcing cycle (0 before the first)">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="pumping_flow" valueReference="13" causality="output" variability="continuous" initial="calculated"
+      description="Flux at the right end less the drift of the whole box, Q - mean(u_z) * disc area">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="flux_1" valueReference="14" causality="output" variability="continuous" initial="calculated"
+      description="Lumen flux at station 1 (left end of the tube; positions: station_z_1..5); 0 where the scene has fewer stations">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="flux_2" valueReference="15" causality="output" variability="continuous" initial="calculated"
+      description="Lumen flux at station 2 (first quarter of the tube); 0 where the scene has fewer stations">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="flux_3" valueReference="16" causality="output" variability="continuous" initial="calculated"
+      description="Lumen flux at station 3 (middle of the tube); 0 where the scene has fewer stations">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="flux_4" valueReference="17" causality="output" variability="continuous" initial="calculated"
+      description="Lumen flux at station 4 (third quarter of the tube); 0 where the scene has fewer stations">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="flux_5" valueReference="18" causality="output" variability="continuous" initial="calculated"
+      description="Lumen flux at station 5 (right end of the tube, = net_flow); 0 where the scene has fewer stations">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="wall_displacement" valueReference="19" causality="output" variability="continuous" initial="calculated"
+      description="Inward wall displacement at the centre of the pumping section: R - distance to the axis, mean over the ring nearest z_c (positive = compressed)">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_displacement" valueReference="20" causality="output" variability="continuous" initial="calculated"
+      description="The target's inward displacement A at the centre of the pumping section">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="volume_change" valueReference="21" causality="output" variability="continuous" initial="calculated"
+      description="Relative change of the enclosed volume (area for the circle), V/V0 - 1: the wall's breathing">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="pump_power" valueReference="22" causality="output" variability="continuous" initial="calculated"
+      description="Power of the pumping tethers over the last substep">
+      <Real unit="erg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="work" valueReference="23" causality="output" variability="continuous" initial="calculated"
+      description="Total work of the pumping tethers since the start">
+      <Real unit="erg"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_work" valueReference="24" causality="output" variability="continuous" initial="calculated"
+      description="Work of the pumping tethers over the last complete forcing cycle">
+      <Real unit="erg"/>
+    </ScalarVariable>
+    <ScalarVariable name="cfl" valueReference="25" causality="output" variability="continuous" initial="calculated"
+      description="CFL number of the last substep, dt max(|u_x|+|u_y|+|u_z|)/h; the run is stopped as unstable when it reaches the scene's cfl_limit">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="max_abs_u" valueReference="26" causality="output" variability="continuous" initial="calculated"
+      description="Largest velocity component on the grid, max |u_c|">
+      <Real unit="cm/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="mean_uz" valueReference="27" causality="output" variability="continuous" initial="calculated"
+      description="Box mean of the axial velocity u_z (drift of the whole fluid)">
+      <Real unit="cm/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="mixing_index" valueReference="28" causality="output" variability="continuous" initial="calculated"
+      description="Mixing index kappa = (S - S0)/(Smax - S0) of the tracers (paper eq. 3.2); 0 without tracers">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="mixing_entropy" valueReference="29" causality="output" variability="continuous" initial="calculated"
+      description="Shannon entropy S of the tracers over the mixing cells; 0 without tracers">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="mixing_entropy_rate" valueReference="30" causality="output" variability="continuous" initial="calculated"
+      description="Mixing entropy rate dS/dt over the last communication step; 0 without tracers">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="phase" valueReference="31" causality="output" variability="continuous" initial="calculated"
+      description="Integrated forcing phase, in cycles">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="cycles" valueReference="40" causality="output" variability="discrete" initial="calculated"
+      description="Complete forcing cycles so far">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="substeps" valueReference="41" causality="output" variability="discrete" initial="calculated"
+      description="Immersed boundary substeps taken by the last fmi2DoStep">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="retries" valueReference="42" causality="output" variability="discrete" initial="calculated"
+      description="Times the last fmi2DoStep was retried from its start with halved substeps because it went unstable">
+      <Integer/>
+    </ScalarVariable>
+
+    <!-- 100 .. 111: parameters; left at their start value they keep the scene's value -->
+    <ScalarVariable name="scene" valueReference="100" causality="parameter" variability="fixed" initial="exact"
+      description="The scene: a built-in name (paper, fast, circle), a JSON scene file in the FMU's resources folder (name with or without .json), or a path to a JSON scene file. paper is the default: fast is too coarse for quantitative flow.">
+      <String start="paper"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu" valueReference="101" causality="parameter" variability="fixed" initial="exact"
+      description="Dynamic viscosity of the fluid (left at its start value: the scene's)">
+      <Real unit="g/(cm.s)" start="0.01" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho" valueReference="102" causality="parameter" variability="fixed" initial="exact"
+      description="Density of the fluid, above 0 (left at its start value: the scene's)">
+      <Real unit="g/cm3" start="1" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kappa_t" valueReference="103" causality="parameter" variability="fixed" initial="exact"
+      description="Tether stiffness of the wall and the pumping targets (left at its start value: the scene's)">
+      <Real unit="dyne/cm3" start="2000" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kappa_s" valueReference="104" causality="parameter" variability="fixed" initial="exact"
+      description="Stretching stiffness of the wall (left at its start value: the scene's)">
+      <Real unit="g/s2" start="200" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="kappa_b" valueReference="105" causality="parameter" variability="fixed" initial="exact"
+      description="Bending coefficient of the wall (left at its start value: the scene's)">
+      <Real unit="g.cm2/s2" start="26.5" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="resolution" valueReference="106" causality="parameter" variability="fixed" initial="exact"
+      description="Grid refinement factor relative to the scene: grid nodes, tube points and dt scaled together (1 = the scene's own grid; 2 = twice as fine)">
+      <Real start="1" min="0.25" max="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="dt" valueReference="107" causality="parameter" variability="fixed" initial="exact"
+      description="Longest immersed boundary substep; each fmi2DoStep takes equal substeps no longer than this. 0 = the scene's dt, scaled by resolution (paper: 0.001 s, fast: 0.004 s)">
+      <Real unit="s" start="0" min="0" max="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="scheme" valueReference="108" causality="parameter" variability="fixed" initial="exact"
+      description="Discrete gradient and divergence: volume_conserved (Peskin and Printz, the paper's) or typical (central differences) (left at its start value: the scene's)">
+      <String start="volume_conserved"/>
+    </ScalarVariable>
+    <ScalarVariable name="tracers" valueReference="109" causality="parameter" variability="fixed" initial="exact"
+      description="Tracers and the mixing diagnostics on (left false: the scene's setting)">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="threads" valueReference="110" causality="parameter" variability="fixed" initial="exact"
+      description="Worker threads of this instance: 0 = all the machine's cores; use 1 for parameter sweeps that run many instances in parallel">
+      <Integer start="0" min="0" max="1024"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_retries" valueReference="111" causality="parameter" variability="tunable" initial="exact"
+      description="How many times an unstable fmi2DoStep is retried from its start with halved substeps before it returns fmi2Discard">
+      <Integer start="4" min="0" max="10"/>
+    </ScalarVariable>
+
+    <!-- 200 .. 213: calculated parameters, what is in use after initialization -->
+    <ScalarVariable name="scene_json" valueReference="200" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="The scene in use, as JSON, with the parameters applied">
+      <String/>
+    </ScalarVariable>
+    <ScalarVariable name="h" valueReference="201" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Grid spacing in use">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="substep_max" valueReference="202" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Longest substep in use (the scene's dt after resolution and the dt parameter)">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_radius" valueReference="203" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Tube radius R of the scene: the upper bound of amplitude">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="tube_length" valueReference="204" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Tube length L of the scene">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="Nx" valueReference="205" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Grid nodes in x in use">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="Ny" valueReference="206" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Grid nodes in y in use">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="Nz" valueReference="207" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Grid nodes in z (along the tube) in use">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="n_stations" valueReference="208" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Flux stations of the scene (5 for the tube scenes, 0 for the circle)">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="station_z_1" valueReference="209" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Axial position of station 1; 0 where the scene has fewer stations">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="station_z_2" valueReference="210" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Axial position of station 2; 0 where the scene has fewer stations">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="station_z_3" valueReference="211" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Axial position of station 3; 0 where the scene has fewer stations">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="station_z_4" valueReference="212" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Axial position of station 4; 0 where the scene has fewer stations">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="station_z_5" valueReference="213" causality="calculatedParameter" variability="fixed" initial="calculated"
+      description="Axial position of station 5; 0 where the scene has fewer stations">
+      <Real unit="cm"/>
+    </ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="4" dependencies=""/> <!-- net_flow -->
+      <Unknown index="5" dependencies=""/> <!-- mean_net_flow -->
+      <Unknown index="6" dependencies=""/> <!-- cycle_net_flow -->
+      <Unknown index="7" dependencies=""/> <!-- pumping_flow -->
+      <Unknown index="8" dependencies=""/> <!-- flux_1 -->
+      <Unknown index="9" dependencies=""/> <!-- flux_2 -->
+      <Unknown index="10" dependencies=""/> <!-- flux_3 -->
+      <Unknown index="11" dependencies=""/> <!-- flux_4 -->
+      <Unknown index="12" dependencies=""/> <!-- flux_5 -->
+      <Unknown index="13" dependencies=""/> <!-- wall_displacement -->
+      <Unknown index="14" dependencies=""/> <!-- target_displacement -->
+      <Unknown index="15" dependencies=""/> <!-- volume_change -->
+      <Unknown index="16" dependencies=""/> <!-- pump_power -->
+      <Unknown index="17" dependencies=""/> <!-- work -->
+      <Unknown index="18" dependencies=""/> <!-- cycle_work -->
+      <Unknown index="19" dependencies=""/> <!-- cfl -->
+      <Unknown index="20" dependencies=""/> <!-- max_abs_u -->
+      <Unknown index="21" dependencies=""/> <!-- mean_uz -->
+      <Unknown index="22" dependencies=""/> <!-- mixing_index -->
+      <Unknown index="23" dependencies=""/> <!-- mixing_entropy -->
+      <Unknown index="24" dependencies=""/> <!-- mixing_entropy_rate -->
+      <Unknown index="25" dependencies=""/> <!-- phase -->
+      <Unknown index="26" dependencies=""/> <!-- cycles -->
+      <Unknown index="27" dependencies=""/> <!-- substeps -->
+      <Unknown index="28" dependencies=""/> <!-- retries -->
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="4"/> <!-- net_flow -->
+      <Unknown index="5"/> <!-- mean_net_flow -->
+      <Unknown index="6"/> <!-- cycle_net_flow -->
+      <Unknown index="7"/> <!-- pumping_flow -->
+      <Unknown index="8"/> <!-- flux_1 -->
+      <Unknown index="9"/> <!-- flux_2 -->
+      <Unknown index="10"/> <!-- flux_3 -->
+      <Unknown index="11"/> <!-- flux_4 -->
+      <Unknown index="12"/> <!-- flux_5 -->
+      <Unknown index="13"/> <!-- wall_displacement -->
+      <Unknown index="14"/> <!-- target_displacement -->
+      <Unknown index="15"/> <!-- volume_change -->
+      <Unknown index="16"/> <!-- pump_power -->
+      <Unknown index="17"/> <!-- work -->
+      <Unknown index="18"/> <!-- cycle_work -->
+      <Unknown index="19"/> <!-- cfl -->
+      <Unknown index="20"/> <!-- max_abs_u -->
+      <Unknown index="21"/> <!-- mean_uz -->
+      <Unknown index="22"/> <!-- mixing_index -->
+      <Unknown index="23"/> <!-- mixing_entropy -->
+      <Unknown index="24"/> <!-- mixing_entropy_rate -->
+      <Unknown index="25"/> <!-- phase -->
+      <Unknown index="26"/> <!-- cycles -->
+      <Unknown index="27"/> <!-- substeps -->
+      <Unknown index="28"/> <!-- retries -->
+      <Unknown index="41"/> <!-- scene_json -->
+      <Unknown index="42"/> <!-- h -->
+      <Unknown index="43"/> <!-- substep_max -->
+      <Unknown index="44"/> <!-- tube_radius -->
+      <Unknown index="45"/> <!-- tube_length -->
+      <Unknown index="46"/> <!-- Nx -->
+      <Unknown index="47"/> <!-- Ny -->
+      <Unknown index="48"/> <!-- Nz -->
+      <Unknown index="49"/> <!-- n_stations -->
+      <Unknown index="50"/> <!-- station_z_1 -->
+      <Unknown index="51"/> <!-- station_z_2 -->
+      <Unknown index="52"/> <!-- station_z_3 -->
+      <Unknown index="53"/> <!-- station_z_4 -->
+      <Unknown index="54"/> <!-- station_z_5 -->
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,149 @@
+//! The generic FMI 2.0 co-simulation layer: the C ABI (`export`), the instance
+//! state machine and argument checks (`instance`), the logger (`logger`), and the
+//! variable attributes every model shares (`variables`). It never touches physics:
+//! a model plugs in by implementing [`FmiModel`] (as Reference FMUs' `model.c`
+//! does), and `src/model.rs` is the one implementation, bound to the exports in
+//! `export.rs`. `docs/fmu.md` lists every exported function and what it does.
+
+pub mod export;
+pub mod instance;
+pub mod logger;
+pub mod uri;
+pub mod variables;
+
+use std::path::PathBuf;
+
+pub use logger::Logger;
+pub use variables::{Capabilities, Causality, Initial, Start, VarType, Variability, Variable};
+
+/// The fmi2Status values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+impl Status {
+    pub fn to_c(self) -> fmi_sys::fmi2::fmi2Status {
+        use fmi_sys::fmi2::*;
+        match self {
+            Status::Ok => fmi2Status_fmi2OK,
+            Status::Warning => fmi2Status_fmi2Warning,
+            Status::Discard => fmi2Status_fmi2Discard,
+            Status::Error => fmi2Status_fmi2Error,
+            Status::Fatal => fmi2Status_fmi2Fatal,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "fmi2OK",
+            Status::Warning => "fmi2Warning",
+            Status::Discard => "fmi2Discard",
+            Status::Error => "fmi2Error",
+            Status::Fatal => "fmi2Fatal",
+        }
+    }
+}
+
+/// A value of one of the four FMI 2.0 types.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl Value {
+    pub fn ty(&self) -> VarType {
+        match self {
+            Value::Real(_) => VarType::Real,
+            Value::Integer(_) => VarType::Integer,
+            Value::Boolean(_) => VarType::Boolean,
+            Value::String(_) => VarType::String,
+        }
+    }
+    pub fn from_start(s: Start) -> Value {
+        match s {
+            Start::Real(x) => Value::Real(x),
+            Start::Integer(i) => Value::Integer(i),
+            Start::Boolean(b) => Value::Boolean(b),
+            Start::String(t) => Value::String(t.to_string()),
+        }
+    }
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Real(x) => write!(f, "{x}"),
+            Value::Integer(i) => write!(f, "{i}"),
+            Value::Boolean(b) => write!(f, "{b}"),
+            Value::String(s) => write!(f, "{s:?}"),
+        }
+    }
+}
+
+/// A failure the model reports: the status to return and the message to log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError {
+    pub status: Status,
+    pub message: String,
+}
+
+impl ModelError {
+    pub fn error(message: impl Into<String>) -> ModelError {
+        ModelError { status: Status::Error, message: message.into() }
+    }
+    pub fn discard(message: impl Into<String>) -> ModelError {
+        ModelError { status: Status::Discard, message: message.into() }
+    }
+}
+
+/// Where the instance stands when the model is asked to set values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Instantiated or initialization mode: fixed parameters may change.
+    Setup,
+    /// After fmi2ExitInitializationMode: only inputs and tunable parameters.
+    Running,
+}
+
+/// What a model supplies to the generic layer (Reference FMUs' config.h + model.c).
+///
+/// The generic layer has already checked, for every call: the state machine, null
+/// pointers, value references, the variable's type and causality, whether it may be
+/// set now (variability), and that numbers are finite and within the XML's min/max.
+/// The model checks what depends on it (a scene file that must exist, an amplitude
+/// bounded by the scene's tube radius) and does the work.
+pub trait FmiModel: Sized {
+    const GUID: &'static str;
+    const MODEL_IDENTIFIER: &'static str;
+    const LOG_CATEGORIES: &'static [(&'static str, &'static str)];
+    const CAPABILITIES: Capabilities;
+    /// The FMU state held between fmi2GetFMUstate and fmi2FreeFMUstate.
+    type Snapshot;
+
+    /// The variable table, in the XML's order (the index is the model's handle).
+    fn variables() -> &'static [Variable];
+    /// A new instance holding the start values; `resources` is the FMU's resources folder.
+    fn instantiate(resources: Option<PathBuf>) -> Self;
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>, log: &Logger) -> Result<(), ModelError>;
+    /// Called by fmi2ExitInitializationMode; an error keeps the instance in initialization mode.
+    fn exit_initialization(&mut self, log: &Logger) -> Result<(), ModelError>;
+    /// The value of variable `index` (initialization mode and later).
+    fn get(&mut self, index: usize, log: &Logger) -> Result<Value, ModelError>;
+    /// Sets all the values or none of them.
+    fn set(&mut self, items: &[(usize, Value)], phase: Phase, log: &Logger) -> Result<(), ModelError>;
+    /// The communication time the model stands at.
+    fn time(&self) -> f64;
+    /// Advances from `t` by `h`; on failure the model is back at `t`.
+    fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> Result<(), ModelError>;
+    fn save(&mut self, log: &Logger) -> Result<Self::Snapshot, ModelError>;
+    fn restore(&mut self, snapshot: &Self::Snapshot, log: &Logger) -> Result<(), ModelError>;
+    fn snapshot_to_bytes(snapshot: &Self::Snapshot) -> Vec<u8>;
+    fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String>;
+}
