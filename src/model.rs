@@ -746,13 +746,16 @@ impl FmiModel for TubePump {
     }
 }
 
+/// The reader of modelDescription.xml that build.rs uses, for the tests.
+#[cfg(test)]
+#[path = "fmi/description.rs"]
+mod description;
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fmi::{Causality, Initial, VarType};
-
-    #[path = "../fmi/description.rs"]
-    mod description;
+    use super::description;
 
     fn xml() -> description::ModelDescription {
         let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
