@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds build/TubePump.fmu: the release library as binaries/linux64/TubePump.so,
+# modelDescription.xml, resources/ (the built-in scenes as JSON) and
+# documentation/index.html (generated from modelDescription.xml).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/system_deps.sh
+cargo build --release --lib
+
+stage=build/fmu
+rm -rf "$stage" build/TubePump.fmu
+mkdir -p "$stage/binaries/linux64" "$stage/resources" "$stage/documentation"
+cp modelDescription/modelDescription.xml "$stage/"
+# The debug info stays in target/; the FMU gets the code and the symbols.
+cp target/release/libtubepump.so "$stage/binaries/linux64/TubePump.so"
+strip --strip-debug "$stage/binaries/linux64/TubePump.so" 2>/dev/null || true
+cargo run --release --quiet --example fmu_resources -- "$stage/resources"
+python3 scripts/gen_docs.py modelDescription/modelDescription.xml > "$stage/documentation/index.html"
+(cd "$stage" && zip -q -r -X ../TubePump.fmu modelDescription.xml binaries resources documentation)
+echo "built build/TubePump.fmu ($(du -h build/TubePump.fmu | cut -f1))"

@@ -1,0 +1,163 @@
+"""Fixtures for the TubePump.fmu tests (fmpy). The FMU is build/TubePump.fmu,
+built by scripts/build_fmu.sh (here if it is missing)."""
+import math
+import pathlib
+import subprocess
+from ctypes import byref
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy import calloc, free
+from fmpy.logging import addLoggerProxy
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU = ROOT / "build" / "TubePump.fmu"
+
+OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    if not FMU.exists():
+        subprocess.run(["bash", str(ROOT / "scripts" / "build_fmu.sh")], check=True)
+    return str(FMU)
+
+
+@pytest.fixture(scope="session")
+def md(fmu_path):
+    return read_model_description(fmu_path)
+
+
+@pytest.fixture(scope="session")
+def unzipdir(fmu_path, tmp_path_factory):
+    return extract(fmu_path, unzipdir=str(tmp_path_factory.mktemp("TubePump")))
+
+
+class Slave:
+    """An FMU2Slave whose log messages are kept: (status, category, message)."""
+
+    def __init__(self, md, unzipdir, name="pump", logging_on=False, guid=None):
+        self.md = md
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.var = {v.name: v for v in md.modelVariables}
+        self.messages = []
+
+        def log(env, instance, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        # fmpy's native proxy formats the printf-style message before Python sees it
+        addLoggerProxy(byref(self.callbacks))
+        self.fmu = FMU2Slave(
+            guid=guid or md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
+        self.t = 0.0
+        self.freed = False
+
+    # --- values by name ---
+    def set(self, **values):
+        for name, value in values.items():
+            ty = self.var[name].type
+            vr = [self.vr[name]]
+            if ty == "Real":
+                self.fmu.setReal(vr, [float(value)])
+            elif ty == "Integer":
+                self.fmu.setInteger(vr, [int(value)])
+            elif ty == "Boolean":
+                self.fmu.setBoolean(vr, [bool(value)])
+            else:
+                self.fmu.setString(vr, [str(value)])
+
+    def get(self, name):
+        ty = self.var[name].type
+        vr = [self.vr[name]]
+        if ty == "Real":
+            return self.fmu.getReal(vr)[0]
+        if ty == "Integer":
+            return self.fmu.getInteger(vr)[0]
+        if ty == "Boolean":
+            return self.fmu.getBoolean(vr)[0]
+        return self.fmu.getString(vr)[0].decode()
+
+    def outputs(self):
+        """Every Real output, by name."""
+        names = [v.name for v in self.md.modelVariables if v.causality == "output" and v.type == "Real"]
+        values = self.fmu.getReal([self.vr[n] for n in names])
+        return dict(zip(names, values))
+
+    def status_of(self, call, *args):
+        """The status a call returns (0 when it succeeds)."""
+        try:
+            call(*args)
+            return OK
+        except FMICallException as e:
+            return e.status
+
+    def last_message(self):
+        return self.messages[-1][2] if self.messages else ""
+
+    # --- life cycle ---
+    def initialize(self, start_time=0.0, **values):
+        self.fmu.setupExperiment(startTime=start_time)
+        self.set(**values)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+        self.t = start_time
+
+    def step(self, h):
+        self.fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
+        self.t += h
+
+    def free(self):
+        if not self.freed:
+            self.fmu.fmi2FreeInstance(self.fmu.component)
+            self.freed = True
+
+
+@pytest.fixture
+def slave(md, unzipdir):
+    made = []
+
+    def make(name="pump", **kw):
+        s = Slave(md, unzipdir, name=name, **kw)
+        made.append(s)
+        return s
+
+    yield make
+    for s in made:
+        s.free()
+
+
+@pytest.fixture(scope="session")
+def core_ready(md, unzipdir):
+    """Skips stepping tests while the simulation core is still a stub."""
+    s = Slave(md, unzipdir, name="probe")
+    try:
+        s.initialize(scene="fast", threads=1)
+    except FMICallException:
+        text = " ".join(m for _, _, m in s.messages)
+        if "not yet implemented" in text:
+            pytest.skip("the simulation core is not implemented yet (Simulation::new is todo!())")
+        raise AssertionError(f"the fast scene does not initialize: {text}")
+    finally:
+        s.fmu.fmi2FreeInstance(s.fmu.component)
+    return True
+
+
+def finite(x):
+    return isinstance(x, float) and math.isfinite(x)
