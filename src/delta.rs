@@ -1,1 +1,272 @@
-//! (being written)
+//! The regularised 4-point delta function, its stencils, spreading and
+//! interpolation (METHOD.md section 2).
+
+use crate::grid::Grid;
+use crate::parallel::Shared;
+use rayon::prelude::*;
+
+/// Peskin's 4-point kernel phi(r), r in units of h.
+#[inline]
+pub fn phi(r: f64) -> f64 {
+    let r = r.abs();
+    if r <= 1.0 {
+        (3.0 - 2.0 * r + (1.0 + 4.0 * r - 4.0 * r * r).sqrt()) / 8.0
+    } else if r <= 2.0 {
+        // both radicands are 2 - (2r - 1)^2 or 2 - (2r - 3)^2 >= 1 on their ranges
+        (5.0 - 2.0 * r - (-7.0 + 12.0 * r - 4.0 * r * r).sqrt()) / 8.0
+    } else {
+        0.0
+    }
+}
+
+/// The 4 x 4 x 4 nodes a point touches and the kernel's weights on them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stencil {
+    /// wrapped node indices in x, y, z
+    pub ix: [u32; 4],
+    pub iy: [u32; 4],
+    pub iz: [u32; 4],
+    /// phi at the offsets, per direction (dimensionless; the product sums to 1)
+    pub wx: [f64; 4],
+    pub wy: [f64; 4],
+    pub wz: [f64; 4],
+}
+
+#[inline]
+fn axis(x: f64, h: f64, n: usize) -> ([u32; 4], [f64; 4]) {
+    let s = x / h;
+    let base = s.floor() as i64 - 1;
+    let mut idx = [0u32; 4];
+    let mut w = [0.0; 4];
+    for q in 0..4 {
+        let node = base + q as i64;
+        idx[q] = Grid::wrap(node, n) as u32;
+        w[q] = phi(s - node as f64);
+    }
+    (idx, w)
+}
+
+impl Stencil {
+    /// The stencil of a point at (unwrapped) position `x`: nodes floor(X/h)-1 .. floor(X/h)+2.
+    #[inline]
+    pub fn at(grid: &Grid, x: &[f64; 3]) -> Stencil {
+        let (ix, wx) = axis(x[0], grid.h, grid.nx);
+        let (iy, wy) = axis(x[1], grid.h, grid.ny);
+        let (iz, wz) = axis(x[2], grid.h, grid.nz);
+        Stencil { ix, iy, iz, wx, wy, wz }
+    }
+}
+
+/// Fills `stencils` with the stencils of `points` (no allocation when sized).
+pub fn compute_stencils(grid: &Grid, points: &[[f64; 3]], stencils: &mut Vec<Stencil>) {
+    stencils.clear();
+    stencils.extend(points.iter().map(|x| Stencil::at(grid, x)));
+}
+
+/// Spreads point forces onto the grid, adding to `f`:
+/// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the order of `points`.
+pub fn spread_force(grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
+    let [fx, fy, fz] = f;
+    let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
+    for k in 0..stencils.len() {
+        // SAFETY: one caller, no concurrent access
+        unsafe { spread_one(grid, &stencils[k], &force[k], weight[k], &out) };
+    }
+}
+
+/// Adds one point's force to the 64 nodes of its stencil.
+///
+/// # Safety
+/// No other thread may touch those nodes meanwhile.
+#[inline]
+unsafe fn spread_one(grid: &Grid, s: &Stencil, fk: &[f64; 3], wk: f64, f: &[Shared<f64>; 3]) {
+    let (ny, nz) = (grid.ny, grid.nz);
+    let scale = wk / grid.cell_volume();
+    let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
+    // the four z nodes are contiguous unless the stencil wraps
+    let z0 = s.iz[0] as usize;
+    let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
+    for a in 0..4 {
+        for b in 0..4 {
+            let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+            let wab = s.wx[a] * s.wy[b];
+            if contiguous {
+                let (rx, ry, rz) = (f[0].slice(row + z0..row + z0 + 4), f[1].slice(row + z0..row + z0 + 4), f[2].slice(row + z0..row + z0 + 4));
+                for c in 0..4 {
+                    let w = wab * s.wz[c];
+                    rx[c] += g[0] * w;
+                    ry[c] += g[1] * w;
+                    rz[c] += g[2] * w;
+                }
+            } else {
+                for c in 0..4 {
+                    let n = row + s.iz[c] as usize;
+                    let w = wab * s.wz[c];
+                    f[0].slice(n..n + 1)[0] += g[0] * w;
+                    f[1].slice(n..n + 1)[0] += g[1] * w;
+                    f[2].slice(n..n + 1)[0] += g[2] * w;
+                }
+            }
+        }
+    }
+}
+
+/// Spreading in parallel without races or per-thread grids: points are sorted
+/// into blocks of `BLOCK` planes by their stencil's first plane; a stencil spans
+/// 4 planes, so a block's points touch only its own and the next block, and all
+/// even blocks (then all odd ones, then a leftover last block when the count is
+/// odd) can be spread at once. Each node receives its contributions in the same
+/// order whatever the number of threads, so results are bit-identical.
+pub struct Spreader {
+    /// 0 (x) or 2 (z): the direction the blocks cut
+    axis: usize,
+    nblocks: usize,
+    start: Vec<u32>,
+    order: Vec<u32>,
+    fill: Vec<u32>,
+    threads: usize,
+}
+
+const BLOCK: usize = 4;
+
+impl Spreader {
+    pub fn new(grid: &Grid, points: usize, threads: usize) -> Spreader {
+        let axis = if grid.nz >= 4 * BLOCK { 2 } else { 0 };
+        let n = if axis == 2 { grid.nz } else { grid.nx };
+        let nblocks = n.div_ceil(BLOCK);
+        Spreader {
+            axis,
+            nblocks,
+            start: vec![0; nblocks + 1],
+            order: vec![0; points],
+            fill: vec![0; nblocks],
+            threads,
+        }
+    }
+
+    /// As [`spread_force`], in the block order (the same for any thread count).
+    pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
+        let first = |s: &Stencil| (if self.axis == 2 { s.iz[0] } else { s.ix[0] }) as usize / BLOCK;
+        // counting sort of the points by block (stable: point order within a block)
+        self.fill.iter_mut().for_each(|c| *c = 0);
+        for s in stencils {
+            self.fill[first(s)] += 1;
+        }
+        self.start[0] = 0;
+        for b in 0..self.nblocks {
+            self.start[b + 1] = self.start[b] + self.fill[b];
+            self.fill[b] = self.start[b];
+        }
+        for (k, s) in stencils.iter().enumerate() {
+            let b = first(s);
+            self.order[self.fill[b] as usize] = k as u32;
+            self.fill[b] += 1;
+        }
+        let [fx, fy, fz] = f;
+        let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
+        let (start, order) = (&self.start, &self.order);
+        let block = |b: usize| {
+            for &k in &order[start[b] as usize..start[b + 1] as usize] {
+                let k = k as usize;
+                // SAFETY: blocks of one colour touch disjoint nodes
+                unsafe { spread_one(grid, &stencils[k], &force[k], weight[k], &out) };
+            }
+        };
+        // even blocks 0, 2, ..., then odd ones, then a leftover last block
+        // when the count is odd (it would touch block 0 across the wrap)
+        let paired = self.nblocks - self.nblocks % 2;
+        for parity in 0..2 {
+            let count = paired / 2;
+            if self.threads > 1 && self.nblocks >= 4 {
+                (0..count).into_par_iter().for_each(|m| block(2 * m + parity));
+            } else {
+                (0..count).for_each(|m| block(2 * m + parity));
+            }
+        }
+        if paired < self.nblocks {
+            block(self.nblocks - 1);
+        }
+    }
+}
+
+/// Interpolates the velocity at each point: U_k = sum_x u(x) delta_h(x - X_k) h^3.
+pub fn interpolate_velocity(grid: &Grid, stencils: &[Stencil], u: &[Vec<f64>; 3], out: &mut [[f64; 3]]) {
+    let (ny, nz) = (grid.ny, grid.nz);
+    for (s, o) in stencils.iter().zip(out.iter_mut()) {
+        *o = interpolate_one(ny, nz, s, u);
+    }
+}
+
+/// As [`interpolate_velocity`], split over `threads` parts of the point list.
+pub fn interpolate_velocity_parallel(grid: &Grid, stencils: &[Stencil], u: &[Vec<f64>; 3], out: &mut [[f64; 3]], threads: usize) {
+    if threads <= 1 || out.len() < 256 {
+        return interpolate_velocity(grid, stencils, u, out);
+    }
+    let chunk = out.len().div_ceil(threads);
+    out.par_chunks_mut(chunk).zip(stencils.par_chunks(chunk)).for_each(|(o, s)| interpolate_velocity(grid, s, u, o));
+}
+
+#[inline]
+pub fn interpolate_one(ny: usize, nz: usize, s: &Stencil, u: &[Vec<f64>; 3]) -> [f64; 3] {
+    let mut acc = [0.0; 3];
+    for a in 0..4 {
+        for b in 0..4 {
+            let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+            let wab = s.wx[a] * s.wy[b];
+            for c in 0..4 {
+                let n = row + s.iz[c] as usize;
+                let w = wab * s.wz[c];
+                acc[0] += u[0][n] * w;
+                acc[1] += u[1][n] * w;
+                acc[2] += u[2][n] * w;
+            }
+        }
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_sums_to_one_and_has_the_even_odd_property() {
+        for &x in &[0.0, 0.1, 0.37, 0.5, 0.99] {
+            let all: f64 = (-3..=3).map(|m| phi(x - m as f64)).sum();
+            let even: f64 = (-3..=3).filter(|m| m % 2 == 0).map(|m| phi(x - m as f64)).sum();
+            assert!((all - 1.0).abs() < 1e-14, "sum {all}");
+            assert!((even - 0.5).abs() < 1e-14, "even sum {even}");
+        }
+        assert_eq!(phi(2.0), 0.0);
+        assert!((phi(0.5) - (2.0 + 2f64.sqrt()) / 8.0).abs() < 1e-15);
+        assert!((phi(1.5) - (2.0 - 2f64.sqrt()) / 8.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn spread_and_interpolate_are_adjoint() {
+        let grid = Grid::new(8, 8, 16, 0.25);
+        let n = grid.len();
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points: Vec<[f64; 3]> = (0..50).map(|_| [rnd() * 3.0 - 0.5, rnd() * 2.0, rnd() * 5.0 - 1.0]).collect();
+        let force: Vec<[f64; 3]> = (0..50).map(|_| [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]).collect();
+        let weight: Vec<f64> = (0..50).map(|_| 0.01 + rnd() * 0.02).collect();
+        let u: [Vec<f64>; 3] = std::array::from_fn(|_| (0..n).map(|_| rnd() - 0.5).collect());
+        let mut st = Vec::new();
+        compute_stencils(&grid, &points, &mut st);
+        let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
+        spread_force(&grid, &st, &force, &weight, &mut f);
+        let mut uk = vec![[0.0; 3]; 50];
+        interpolate_velocity(&grid, &st, &u, &mut uk);
+        let lhs: f64 = (0..3).map(|c| f[c].iter().zip(&u[c]).map(|(a, b)| a * b).sum::<f64>()).sum::<f64>() * grid.cell_volume();
+        let rhs: f64 = (0..50).map(|k| (0..3).map(|c| force[k][c] * uk[k][c]).sum::<f64>() * weight[k]).sum();
+        assert!((lhs - rhs).abs() <= 1e-13 * lhs.abs().max(1.0), "{lhs} vs {rhs}");
+        // total force is conserved by spreading
+        let total: f64 = f[2].iter().sum::<f64>() * grid.cell_volume();
+        let want: f64 = (0..50).map(|k| force[k][2] * weight[k]).sum();
+        assert!((total - want).abs() < 1e-13);
+    }
+}

@@ -13,6 +13,7 @@ pub mod fluid;
 pub mod fmi;
 pub mod grid;
 pub mod model;
+pub mod parallel;
 pub mod pumping;
 pub mod scene;
 pub mod simulation;
