@@ -268,8 +268,6 @@ struct Run {
     /// the scene in use (parameters and forcing applied)
     scene: Scene,
     built_from: Values,
-    /// forcing (f, a, d) the simulation runs with now
-    forcing: [f64; 3],
 }
 
 pub struct TubePump {
@@ -300,7 +298,7 @@ pub struct RunSnapshot {
     /// The scene as JSON (the scene's own serde form is JSON-only).
     pub scene_json: String,
     pub built_from: Values,
-    pub forcing: [f64; 3],
+    /// with the forcing (frequency, amplitude, duty) in use
     pub state: State,
 }
 
@@ -392,7 +390,6 @@ impl TubePump {
             self.time = self.start_time;
             self.last = LastStep::default();
             self.run = Some(Run {
-                forcing: [scene.frequency, scene.amplitude, scene.duty],
                 sim,
                 scene,
                 built_from: self.values.clone(),
@@ -610,10 +607,9 @@ impl FmiModel for TubePump {
             )));
         }
         // Equal substeps no longer than dt (a step that is a multiple of dt up to
-        // rounding takes exactly that many).
-        let n0 = ((ratio * (1.0 - 1e-12)).ceil() as u64).max(1);
+        // rounding takes exactly that many), as Simulation::advance_to takes them.
+        let (n0, _) = crate::simulation::substeps(h, dt);
         let start = run.sim.save_state();
-        let start_forcing = run.forcing;
         let entropy0 = run.sim.diagnostics().entropy;
         let mut failure: Option<(Error, u64)> = None;
         for attempt in 0..=max_retries {
@@ -622,19 +618,18 @@ impl FmiModel for TubePump {
                 run.sim
                     .restore_state(&start)
                     .map_err(|e| ModelError::error(format!("cannot go back to the step's start: {}", describe(&e))))?;
-                run.forcing = start_forcing;
                 log.event(&format!(
                     "step from t = {t} s unstable ({e}); retry {attempt} of {max_retries} from its start with {n} substeps of {} s",
                     h / n as f64
                 ));
             }
-            if run.forcing != target {
+            let (f, a, d) = run.sim.forcing();
+            if [f, a, d] != target {
+                // The inputs hold over the communication step (canInterpolateInputs=false).
                 if let Err(e) = run.sim.set_forcing(target[0], target[1], target[2]) {
                     run.sim.restore_state(&start).ok();
-                    run.forcing = start_forcing;
                     return Err(ModelError::discard(format!("{}; the FMU stays at t = {t} s", describe(&e))));
                 }
-                run.forcing = target;
             }
             let sub = h / n as f64;
             let mut result = Ok(());
@@ -658,7 +653,6 @@ impl FmiModel for TubePump {
                 Err(e @ Error::Unstable { .. }) => failure = Some((e, n)),
                 Err(e) => {
                     run.sim.restore_state(&start).ok();
-                    run.forcing = start_forcing;
                     return Err(ModelError::error(format!("step from t = {t} s failed: {}", describe(&e))));
                 }
             }
@@ -666,7 +660,6 @@ impl FmiModel for TubePump {
         run.sim
             .restore_state(&start)
             .map_err(|e| ModelError::error(format!("cannot go back to the step's start: {}", describe(&e))))?;
-        run.forcing = start_forcing;
         let (e, n) = failure.expect("the loop ran at least once");
         Err(ModelError::discard(format!(
             "the step from t = {t} s to {} s went unstable even with {n} substeps of {} s ({max_retries} retries with halved substeps): {e}. \
@@ -683,7 +676,6 @@ impl FmiModel for TubePump {
             Some(r) if r.built_from.builds_like(&self.values) => Some(RunSnapshot {
                 scene_json: r.scene.to_json(),
                 built_from: r.built_from.clone(),
-                forcing: r.forcing,
                 state: r.sim.save_state(),
             }),
             // not built, or to be built again: the values say everything
@@ -716,16 +708,11 @@ impl FmiModel for TubePump {
                 if let Err(e) = sim.restore_state(&rs.state) {
                     if reusable {
                         // put it back as it was: restore_state refuses before it changes anything
-                        self.run = Some(Run {
-                            sim,
-                            scene,
-                            built_from: self.values.clone(),
-                            forcing: rs.forcing,
-                        });
+                        self.run = Some(Run { sim, scene, built_from: self.values.clone() });
                     }
                     return Err(ModelError::error(format!("cannot restore the state: {}", describe(&e))));
                 }
-                Some(Run { sim, scene, built_from: rs.built_from.clone(), forcing: rs.forcing })
+                Some(Run { sim, scene, built_from: rs.built_from.clone() })
             }
         };
         self.values = s.values.clone();
