@@ -41,6 +41,20 @@ def unzipdir(fmu_path, tmp_path_factory):
     return extract(fmu_path, unzipdir=str(tmp_path_factory.mktemp("TubePump")))
 
 
+# fmpy's native logger proxy keeps one Python logger for the whole process (the
+# last one registered): one logger for all instances, sorted by instance name.
+_MESSAGES = {}
+
+
+def _log(env, instance, status, category, message):
+    box = _MESSAGES.get(instance.decode())
+    if box is not None:
+        box.append((status, category.decode(), message.decode()))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+
+
 class Slave:
     """An FMU2Slave whose log messages are kept: (status, category, message)."""
 
@@ -49,12 +63,12 @@ class Slave:
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.var = {v.name: v for v in md.modelVariables}
         self.messages = []
-
-        def log(env, instance, status, category, message):
-            self.messages.append((status, category.decode(), message.decode()))
+        assert name not in _MESSAGES or _MESSAGES[name] is None, f"instance name {name} in use"
+        _MESSAGES[name] = self.messages
+        self.name = name
 
         self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        self.callbacks.logger = _LOGGER
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         # fmpy's native proxy formats the printf-style message before Python sees it
@@ -127,6 +141,7 @@ class Slave:
         if not self.freed:
             self.fmu.fmi2FreeInstance(self.fmu.component)
             self.freed = True
+            _MESSAGES[self.name] = None
 
 
 @pytest.fixture
