@@ -63,6 +63,21 @@ pub fn compute_stencils(grid: &Grid, points: &[[f64; 3]], stencils: &mut Vec<Ste
     stencils.extend(points.iter().map(|x| Stencil::at(grid, x)));
 }
 
+/// As [`compute_stencils`], split over `threads` parts (`stencils` keeps its
+/// length between steps, so nothing is allocated).
+pub fn compute_stencils_parallel(grid: &Grid, points: &[[f64; 3]], stencils: &mut Vec<Stencil>, threads: usize) {
+    if threads <= 1 || points.len() < 256 {
+        return compute_stencils(grid, points, stencils);
+    }
+    stencils.resize(points.len(), Stencil::default());
+    let chunk = points.len().div_ceil(threads);
+    stencils.par_chunks_mut(chunk).zip(points.par_chunks(chunk)).for_each(|(s, p)| {
+        for (s, x) in s.iter_mut().zip(p) {
+            *s = Stencil::at(grid, x);
+        }
+    });
+}
+
 /// Spreads point forces onto the grid, adding to `f`:
 /// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the order of `points`.
 pub fn spread_force(grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {

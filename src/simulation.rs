@@ -1,7 +1,7 @@
 //! The time step in METHOD.md section 6's order, the stability guard, and the
 //! whole state.
 
-use crate::delta::{compute_stencils, interpolate_velocity_parallel, Spreader, Stencil};
+use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
 use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing, Stations};
 use crate::fluid::solver::{FieldStats, FluidSolver};
 use crate::grid::Grid;
@@ -195,7 +195,7 @@ impl Simulation {
         // (2) forces F^n from X^n
         self.structure.compute_forces(&self.structure.points, &mut self.force);
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
-        compute_stencils(&self.grid, &self.structure.points, &mut self.stencils);
+        compute_stencils_parallel(&self.grid, &self.structure.points, &mut self.stencils, self.threads);
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         // (4) fluid step to u^{n+1}
         let stats = self.solver.step(&mut self.u, &mut self.f, dt);
@@ -208,7 +208,7 @@ impl Simulation {
             }
         }
         if !self.tracers.is_empty() {
-            compute_stencils(&self.grid, &self.tracers, &mut self.tracer_stencils);
+            compute_stencils_parallel(&self.grid, &self.tracers, &mut self.tracer_stencils, self.threads);
             interpolate_velocity_parallel(&self.grid, &self.tracer_stencils, &self.u, &mut self.velocity_at_tracers, self.threads);
             let box_len = [self.grid.lx, self.grid.ly, self.grid.lz];
             for (x, v) in self.tracers.iter_mut().zip(&self.velocity_at_tracers) {

@@ -55,6 +55,44 @@ pub struct FieldStats {
     pub sum_uz: f64,
 }
 
+/// Statistics of one z line of the three components. Four independent
+/// accumulators so the loop vectorises; a non-finite value makes the sum of
+/// squares non-finite, so it needs no test of its own.
+#[inline]
+fn line_stats(a: &[f64], b: &[f64], w: &[f64]) -> LineStats {
+    let (mut ms, mut mc, mut sq, mut sz) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
+    let n = a.len();
+    let body = n - n % 4;
+    for k0 in (0..body).step_by(4) {
+        for q in 0..4 {
+            let (x, y, z) = (a[k0 + q], b[k0 + q], w[k0 + q]);
+            let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+            let sum = ax + ay + az;
+            ms[q] = if sum > ms[q] { sum } else { ms[q] };
+            let m = if ax > ay { ax } else { ay };
+            let m = if az > m { az } else { m };
+            mc[q] = if m > mc[q] { m } else { mc[q] };
+            sq[q] += x * x + y * y + z * z;
+            sz[q] += z;
+        }
+    }
+    for k in body..n {
+        let (x, y, z) = (a[k], b[k], w[k]);
+        ms[0] = ms[0].max(x.abs() + y.abs() + z.abs());
+        mc[0] = mc[0].max(x.abs().max(y.abs()).max(z.abs()));
+        sq[0] += x * x + y * y + z * z;
+        sz[0] += z;
+    }
+    let sum_sq = (sq[0] + sq[1]) + (sq[2] + sq[3]);
+    LineStats {
+        finite: sum_sq.is_finite(),
+        max_sum: ms.iter().fold(0.0, |m, v| m.max(*v)),
+        max_component: mc.iter().fold(0.0, |m, v| m.max(*v)),
+        sum_sq,
+        sum_uz: (sz[0] + sz[1]) + (sz[2] + sz[3]),
+    }
+}
+
 /// Per-line partial results, reduced in line order (thread-count independent).
 #[derive(Clone, Copy, Default)]
 struct LineStats {
@@ -272,15 +310,7 @@ impl FluidSolver {
                     let r = l * nz..(l + 1) * nz;
                     // SAFETY: as above; read back what this part just wrote
                     let (a, b, w) = unsafe { (out[0].slice(r.clone()), out[1].slice(r.clone()), out[2].slice(r)) };
-                    let mut s = LineStats { finite: true, ..LineStats::default() };
-                    for k in 0..nz {
-                        let (x, y, z) = (a[k], b[k], w[k]);
-                        s.finite &= x.is_finite() & y.is_finite() & z.is_finite();
-                        s.max_sum = s.max_sum.max(x.abs() + y.abs() + z.abs());
-                        s.max_component = s.max_component.max(x.abs().max(y.abs()).max(z.abs()));
-                        s.sum_sq += x * x + y * y + z * z;
-                        s.sum_uz += z;
-                    }
+                    let s = line_stats(a, b, w);
                     // SAFETY: line l belongs to this part only
                     unsafe { stats.write(l, s) };
                 }
@@ -444,17 +474,15 @@ impl FluidSolver {
     }
 }
 
-/// out (cols x rows) = transpose of a (rows x cols), row-major.
+/// out (cols x rows) = transpose of a (rows x cols), row-major. The planes are
+/// small (one kz plane, 16 KiB on the paper grid) and stay in L1, so no blocking.
 #[inline]
 fn transpose(a: &[Complex64], out: &mut [Complex64], rows: usize, cols: usize) {
-    const B: usize = 8;
-    for r0 in (0..rows).step_by(B) {
-        for c0 in (0..cols).step_by(B) {
-            for r in r0..(r0 + B).min(rows) {
-                for c in c0..(c0 + B).min(cols) {
-                    out[c * rows + r] = a[r * cols + c];
-                }
-            }
+    assert!(a.len() == rows * cols && out.len() == rows * cols);
+    for (r, row) in a.chunks_exact(cols).enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            // SAFETY: c < cols and r < rows, so c*rows + r < rows*cols = out.len()
+            unsafe { *out.get_unchecked_mut(c * rows + r) = *v };
         }
     }
 }
