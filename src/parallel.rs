@@ -58,3 +58,4 @@ impl<T> Shared<T> {
         *self.ptr.add(i) = v;
     }
 }
+
