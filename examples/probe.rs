@@ -1,7 +1,11 @@
 use tubepump::{Scene, Simulation};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let mut scene = Scene::load(&args[1]).unwrap();
+    // "NAME*F": a built-in scene refined by F (e.g. paper*2 = 64x64x512)
+    let mut scene = match args[1].split_once('*') {
+        Some((n, f)) => Scene::load(n).unwrap().refined(f.parse().unwrap()).unwrap(),
+        None => Scene::load(&args[1]).unwrap(),
+    };
     scene.threads = 1;
     let t_end: f64 = args[2].parse().unwrap();
     for kv in &args[3..] {

@@ -10,6 +10,9 @@ use crate::scene::{StructureKind, Scene};
 use crate::structure::{circle, tube, Structure, TubeGeometry};
 use crate::{Diagnostics, Error, State};
 
+/// With `threads = 0`, grids with fewer nodes than this run on one thread.
+pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
+
 /// Format version of [`State`].
 pub const STATE_VERSION: u32 = 1;
 
@@ -99,7 +102,14 @@ impl Simulation {
             ..Diagnostics::default()
         };
         let marks = CycleMarks { last_t: 0.0, last_flux_integral: vec![0.0; nstations], last_work: 0.0, cycle_index: 0 };
-        let threads = if scene.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { scene.threads };
+        let threads = match scene.threads {
+            // automatic: a grid this small spends more on handing work to a
+            // second thread than it saves (fast, 32k nodes: 1.8 ms/step on one
+            // thread, 2.5 on two), so it runs on one
+            0 if grid.len() < AUTO_THREADS_MIN_NODES => 1,
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        };
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
