@@ -2,7 +2,7 @@
 //! interpolation (METHOD.md section 2).
 
 use crate::grid::Grid;
-use crate::parallel::Shared;
+use crate::parallel::{avx2_dispatch, Shared};
 use rayon::prelude::*;
 
 /// Peskin's 4-point kernel phi(r), r in units of h.
@@ -221,9 +221,11 @@ pub fn interpolate_velocity_parallel(grid: &Grid, stencils: &[Stencil], u: &[Vec
     out.par_chunks_mut(chunk).zip(stencils.par_chunks(chunk)).for_each(|(o, s)| interpolate_velocity(grid, s, u, o));
 }
 
-#[inline]
+avx2_dispatch! {
+/// U at one point. Partial sums are kept per z offset (4 lanes), added at the
+/// end, so the loop vectorises; the order is fixed, whatever the threads.
 pub fn interpolate_one(ny: usize, nz: usize, s: &Stencil, u: &[Vec<f64>; 3]) -> [f64; 3] {
-    let mut acc = [0.0; 3];
+    let (mut ax, mut ay, mut az) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
     // the four z nodes are contiguous unless the stencil wraps
     let z0 = s.iz[0] as usize;
     let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
@@ -236,22 +238,24 @@ pub fn interpolate_one(ny: usize, nz: usize, s: &Stencil, u: &[Vec<f64>; 3]) -> 
                 let (ux, uy, uz) = (&u[0][at..at + 4], &u[1][at..at + 4], &u[2][at..at + 4]);
                 for c in 0..4 {
                     let w = wab * s.wz[c];
-                    acc[0] += ux[c] * w;
-                    acc[1] += uy[c] * w;
-                    acc[2] += uz[c] * w;
+                    ax[c] += ux[c] * w;
+                    ay[c] += uy[c] * w;
+                    az[c] += uz[c] * w;
                 }
             } else {
                 for c in 0..4 {
                     let n = row + s.iz[c] as usize;
                     let w = wab * s.wz[c];
-                    acc[0] += u[0][n] * w;
-                    acc[1] += u[1][n] * w;
-                    acc[2] += u[2][n] * w;
+                    ax[c] += u[0][n] * w;
+                    ay[c] += u[1][n] * w;
+                    az[c] += u[2][n] * w;
                 }
             }
         }
     }
-    acc
+    let sum = |v: [f64; 4]| (v[0] + v[1]) + (v[2] + v[3]);
+    [sum(ax), sum(ay), sum(az)]
+}
 }
 
 #[cfg(test)]

@@ -59,3 +59,24 @@ impl<T> Shared<T> {
     }
 }
 
+
+/// Defines a function whose body is compiled twice: as written (SSE2, the
+/// x86-64 baseline) and for AVX2, chosen at run time by the processor (4 f64
+/// lanes instead of 2). No FMA is enabled, so both give the same rounding.
+macro_rules! avx2_dispatch {
+    ($(#[$m:meta])* $vis:vis fn $name:ident($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$m])*
+        #[inline]
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2($($arg: $ty),*) $(-> $ret)? $body
+                // SAFETY: the feature was detected at run time
+                return unsafe { avx2($($arg),*) };
+            }
+            $body
+        }
+    };
+}
+pub(crate) use avx2_dispatch;

@@ -5,6 +5,7 @@
 //! the forward branch at u_j = 0 (section 6).
 
 use crate::grid::Grid;
+use crate::parallel::avx2_dispatch;
 
 /// One upwind term u_j * (one-sided difference of u_c) * (1/h), without a
 /// branch: for u_j > 0 the forward part is exactly zero and vice versa, so the
@@ -40,29 +41,11 @@ impl Neighbours {
     }
 }
 
+avx2_dispatch! {
 /// A(u)_c for all three components along the line (i, j), written into
 /// `out[c]` (length Nz each). The upwind choice depends only on u_j at the
 /// node, so it is made once for the three components.
-#[inline]
 pub fn advect_line(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [Vec<f64>; 3]) {
-    // The same code compiled for AVX2 where the processor has it (4 lanes
-    // instead of SSE2's 2); no FMA, so the rounding is identical.
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the feature was detected at run time
-        return unsafe { advect_line_avx2(grid, nb, u, out) };
-    }
-    advect_line_body(grid, nb, u, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn advect_line_avx2(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [Vec<f64>; 3]) {
-    advect_line_body(grid, nb, u, out)
-}
-
-#[inline(always)]
-fn advect_line_body(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [Vec<f64>; 3]) {
     let nz = grid.nz;
     let inv_h = 1.0 / grid.h;
     let line = |c: usize, at: usize| &u[c][at..at + nz];
@@ -95,4 +78,5 @@ fn advect_line_body(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [V
             o[nz - 1] = term(nz - 1, nz - 2, 0);
         }
     }
+}
 }

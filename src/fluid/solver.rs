@@ -19,7 +19,7 @@
 use super::advection::{advect_line, Neighbours};
 use super::symbols::Symbols;
 use crate::grid::Grid;
-use crate::parallel::{each_part, range, Shared};
+use crate::parallel::{avx2_dispatch, each_part, range, Shared};
 use crate::scene::{Advection, Scheme};
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
@@ -55,10 +55,10 @@ pub struct FieldStats {
     pub sum_uz: f64,
 }
 
+avx2_dispatch! {
 /// Statistics of one z line of the three components. Four independent
 /// accumulators so the loop vectorises; a non-finite value makes the sum of
 /// squares non-finite, so it needs no test of its own.
-#[inline]
 fn line_stats(a: &[f64], b: &[f64], w: &[f64]) -> LineStats {
     let (mut ms, mut mc, mut sq, mut sz) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
     let n = a.len();
@@ -91,6 +91,19 @@ fn line_stats(a: &[f64], b: &[f64], w: &[f64]) -> LineStats {
         sum_sq,
         sum_uz: (sz[0] + sz[1]) + (sz[2] + sz[3]),
     }
+}
+}
+
+avx2_dispatch! {
+/// r = rho u/dt - rho A + f along a z line; f is consumed (zeroed).
+fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], f: &mut [f64], r: &mut [f64]) {
+    let n = r.len();
+    let (u, a, f) = (&u[..n], &a[..n], &mut f[..n]);
+    for k in 0..n {
+        r[k] = rho_dt * u[k] - rho * a[k] + f[k];
+        f[k] = 0.0;
+    }
+}
 }
 
 /// Per-line partial results, reduced in line order (thread-count independent).
@@ -202,10 +215,7 @@ impl FluidSolver {
                 let line = &mut lines[c][..nz];
                 if advect {
                     let a = &scratch[c][..nz];
-                    for k in 0..nz {
-                        line[k] = rho_dt * ul[k] - rho * a[k] + fl[k];
-                        fl[k] = 0.0;
-                    }
+                    rhs_line(rho_dt, rho, ul, a, fl, line);
                     // a separate loop: the ordered sum would keep the one above scalar
                     if momentum_conserving {
                         sums[c] = a.iter().sum();
