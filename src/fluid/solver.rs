@@ -63,9 +63,9 @@ fn line_stats(a: &[f64], b: &[f64], w: &[f64]) -> LineStats {
     let (mut ms, mut mc, mut sq, mut sz) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
     let n = a.len();
     let body = n - n % 4;
-    for k0 in (0..body).step_by(4) {
+    for ((x4, y4), z4) in a[..body].chunks_exact(4).zip(b[..body].chunks_exact(4)).zip(w[..body].chunks_exact(4)) {
         for q in 0..4 {
-            let (x, y, z) = (a[k0 + q], b[k0 + q], w[k0 + q]);
+            let (x, y, z) = (x4[q], y4[q], z4[q]);
             let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
             let sum = ax + ay + az;
             ms[q] = if sum > ms[q] { sum } else { ms[q] };
@@ -242,7 +242,7 @@ impl FluidSolver {
         for c in 0..3 {
             self.transform_xy(c, false);
         }
-        self.inverse_all(u)
+        self.inverse_all(u, true)
     }
 
     /// z transforms of the three components, lines filled by
@@ -289,7 +289,7 @@ impl FluidSolver {
 
     /// Inverse z transforms of the three components from (kz, i, j) into `u`,
     /// normalised already, with the field statistics.
-    fn inverse_all(&mut self, u: &mut [Vec<f64>; 3]) -> FieldStats {
+    fn inverse_all(&mut self, u: &mut [Vec<f64>; 3], with_stats: bool) -> FieldStats {
         let (nxy, nz, nzc) = (self.grid.nx * self.grid.ny, self.grid.nz, self.nzc);
         let nparts = self.parts.len();
         let out = [Shared::new(&mut u[0]), Shared::new(&mut u[1]), Shared::new(&mut u[2])];
@@ -316,7 +316,7 @@ impl FluidSolver {
                         inverse_z(c2r, &mut tile[o..o + nzc], ul, &mut p.real_scratch);
                     }
                 }
-                for l in g0..g1 {
+                for l in (g0..g1).filter(|_| with_stats) {
                     let r = l * nz..(l + 1) * nz;
                     // SAFETY: as above; read back what this part just wrote
                     let (a, b, w) = unsafe { (out[0].slice(r.clone()), out[1].slice(r.clone()), out[2].slice(r)) };
@@ -447,14 +447,15 @@ impl FluidSolver {
     }
 
     /// Exactly the transforms of one step (three forward, three inverse, with
-    /// their transposes) on the solver's own buffers, for the bench's FFT floor.
+    /// their transposes, without the guard's statistics) on the solver's own
+    /// buffers, for the bench's FFT floor.
     /// Leaves `u` untouched (the inverse lands in `sink`, one field long).
     pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3], sink: &mut [Vec<f64>; 3]) {
         self.forward(u);
         for c in 0..3 {
             self.transform_xy(c, false);
         }
-        self.inverse_all(sink);
+        self.inverse_all(sink, false);
     }
 
     /// max over modes of |d . u_hat| relative to |d| |u_hat|: the discrete
