@@ -103,9 +103,9 @@ impl Simulation {
         };
         let marks = CycleMarks { last_t: 0.0, last_flux_integral: vec![0.0; nstations], last_work: 0.0, cycle_index: 0 };
         let threads = match scene.threads {
-            // automatic: a grid this small spends more on handing work to a
-            // second thread than it saves (fast, 32k nodes: 1.8 ms/step on one
-            // thread, 2.5 on two), so it runs on one
+            // automatic: a grid this small gains nothing from a second thread
+            // (fast, 32k nodes: 1.64 ms/step on one, 1.59 on two), so it
+            // leaves the other core free
             0 if grid.len() < AUTO_THREADS_MIN_NODES => 1,
             0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
             n => n,
