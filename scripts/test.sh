@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Every test, on a fresh machine: system packages if missing, the Rust tests
+# (unit tests, and tests/fmu_import.rs through the fmi crate's importer), the FMU,
+# a venv with fmpy and fmu-manipulation-toolbox, and the fmpy tests in tests/fmu/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/system_deps.sh
+bash scripts/build_fmu.sh
+cargo test --release
+bash scripts/setup_venv.sh
+.venv/bin/python -m pytest -q tests/fmu "$@"
