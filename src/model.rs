@@ -506,13 +506,14 @@ impl TubePump {
             ))),
             (Var::Frequency | Var::Amplitude | Var::Duty, Value::Real(x)) => match &self.run {
                 // Against the scene in use (the amplitude is bounded by its tube radius);
-                // before there is one, fmi2ExitInitializationMode checks.
-                Some(run) => {
+                // before there is one (or while parameters still change it),
+                // fmi2ExitInitializationMode checks.
+                Some(run) if run.built_from.builds_like(&self.values) => {
                     let mut f = self.values.forcing();
                     f[INPUTS.iter().position(|&i| i == var).unwrap()] = *x;
                     run.scene.check_forcing(f[0], f[1], f[2]).map_err(|e| ModelError::discard(describe(&e)))
                 }
-                None => Ok(()),
+                _ => Ok(()),
             },
             _ => Ok(()),
         }
@@ -698,21 +699,32 @@ impl FmiModel for TubePump {
                 let scene = Scene::from_json(&rs.scene_json)
                     .map_err(|e| ModelError::error(format!("the state's scene: {}", describe(&e))))?;
                 // Reuse the simulation when the scene is the same (no rebuild).
-                let reusable = matches!(&self.run, Some(r) if r.scene == scene);
-                let mut sim = if reusable {
-                    self.run.take().unwrap().sim
-                } else {
-                    Simulation::new(scene.clone())
-                        .map_err(|e| ModelError::error(format!("cannot build the state's simulation: {}", describe(&e))))?
+                let reused = match self.run.take() {
+                    Some(r) if r.scene == scene => Some(r),
+                    other => {
+                        self.run = other;
+                        None
+                    }
                 };
-                if let Err(e) = sim.restore_state(&rs.state) {
-                    if reusable {
-                        // put it back as it was: restore_state refuses before it changes anything
-                        self.run = Some(Run { sim, scene, built_from: self.values.clone() });
+                let mut run = match reused {
+                    Some(r) => r,
+                    None => Run {
+                        sim: Simulation::new(scene.clone()).map_err(|e| {
+                            ModelError::error(format!("cannot build the state's simulation: {}", describe(&e)))
+                        })?,
+                        scene,
+                        built_from: rs.built_from.clone(),
+                    },
+                };
+                if let Err(e) = run.sim.restore_state(&rs.state) {
+                    // restore_state refuses before it changes anything: keep what we had
+                    if self.run.is_none() && run.built_from.builds_like(&self.values) {
+                        self.run = Some(run);
                     }
                     return Err(ModelError::error(format!("cannot restore the state: {}", describe(&e))));
                 }
-                Some(Run { sim, scene, built_from: rs.built_from.clone() })
+                run.built_from = rs.built_from.clone();
+                Some(run)
             }
         };
         self.values = s.values.clone();

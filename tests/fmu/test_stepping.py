@@ -141,3 +141,28 @@ def test_inputs_left_unset_read_the_scene_forcing(slave, core_ready):
     s.initialize(scene="fast", threads=1)
     assert (s.get("frequency"), s.get("amplitude"), s.get("duty")) == (4.0, 0.64, 0.5)
     assert s.get("dt") == 0.0 and s.get("substep_max") == 0.004
+
+
+def test_a_state_of_another_grid_rebuilds_the_simulation(slave, core_ready):
+    a = slave("fine")
+    a.initialize(scene="fast", threads=1)
+    for _ in range(3):
+        a.step(0.02)
+    data = a.fmu.serializeFMUstate(a.fmu.getFMUstate())
+    t = a.t
+    a.step(0.02)
+    expected = a.outputs()
+    b = slave("coarse")
+    b.initialize(scene="fast", threads=1, resolution=0.5)
+    b.step(0.02)
+    b.fmu.setFMUstate(b.fmu.deSerializeFMUstate(data))
+    b.t = t
+    assert (b.get("Nx"), b.get("resolution")) == (16, 1.0)
+    b.step(0.02)
+    assert b.outputs() == expected
+    # and a damaged state is refused, the instance unchanged
+    from conftest import ERROR
+
+    assert b.status_of(b.fmu.deSerializeFMUstate, data[:100]) == ERROR
+    assert "serialized state" in b.last_message() or "too short" in b.last_message()
+    b.step(0.02)
