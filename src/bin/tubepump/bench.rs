@@ -247,6 +247,14 @@ pub fn table_row(r: &BenchResult) -> String {
     )
 }
 
+/// The 1-minute load average: other work on the machine skews every timing.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|t| t.split_whitespace().next().map(String::from))
+        .unwrap_or_else(|| "unknown".into())
+}
+
 fn cpu_model() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -267,13 +275,14 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
     let command: Vec<String> = std::env::args().skip(1).collect();
     println!(
         "`tubepump {}`: medians of {} timed steps after {} warm-up steps and of {} timed transform runs; \
-         {} ({} cores available); FFTW {}\n",
+         {} ({} cores available, load average {} before); FFTW {}\n",
         command.join(" "),
         a.steps,
         a.warmup,
         a.steps.max(50),
         cpu_model(),
         cores,
+        load_average(),
         if cfg!(feature = "fftw") { "linked (system libfftw3, FFTW_MEASURE, 1 thread)" } else { "not built in" }
     );
     println!("{TABLE_HEADER}");
@@ -310,6 +319,7 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
             }
         }
     }
+    println!("\nload average after: {}", load_average());
     if failures.is_empty() {
         Ok(())
     } else {
