@@ -180,6 +180,7 @@ pub fn run(a: RunArgs) -> Result<(), String> {
         None => None,
     };
     let pb = progress_bar(n, a.quiet);
+    let mut last_flush = Instant::now();
     let mut stepping = Duration::ZERO;
     let mut outcome = Ok(());
     for i in 1..=n {
@@ -203,6 +204,15 @@ pub fn run(a: RunArgs) -> Result<(), String> {
             if let Some(Err(e)) = csv.as_mut().map(|c| c.write(d)) {
                 outcome = Err(e.to_string());
                 break;
+            }
+            // A run stopped from outside (Ctrl-C, a time limit) keeps its rows
+            // up to the last second.
+            if last_flush.elapsed() > Duration::from_secs(1) {
+                if let Some(Err(e)) = csv.as_mut().map(|c| c.flush()) {
+                    outcome = Err(e.to_string());
+                    break;
+                }
+                last_flush = Instant::now();
             }
         }
         if !pb.is_hidden() {
