@@ -197,3 +197,24 @@ fn refine_puts_a_scene_on_a_finer_grid() {
     let out = tubepump(&["scene", "fast", "--refine", "0"]);
     assert!(!out.status.success() && text(&out.stderr).contains("--refine"));
 }
+
+#[test]
+fn bench_prints_a_markdown_row_per_scene_and_thread_count() {
+    let out = tubepump(&["bench", "--scenes", "fast", "--steps", "2", "--warmup", "1", "--threads", "1"]);
+    ok(&out);
+    let stdout = text(&out.stdout);
+    let rows: Vec<&str> = stdout.lines().filter(|l| l.starts_with('|')).collect();
+    assert_eq!(rows.len(), 3, "header, rule, one row:\n{stdout}");
+    assert!(rows[0].contains("step [ms]") && rows[0].contains("peak RSS") && rows[0].contains("FFTW"));
+    let cells: Vec<&str> = rows[2].trim_matches('|').split('|').map(str::trim).collect();
+    assert_eq!(cells.len(), rows[0].trim_matches('|').split('|').count(), "{}", rows[2]);
+    assert_eq!(&cells[..3], ["fast", "16x16x128", "1"]);
+    for c in &cells[3..7] {
+        assert!(c.parse::<f64>().is_ok_and(|x| x > 0.0), "`{c}` in {}", rows[2]);
+    }
+    if cfg!(feature = "fftw") {
+        assert!(cells[7].parse::<f64>().is_ok(), "{}", rows[2]);
+    } else {
+        assert_eq!(cells[7], "n/a (build with --features fftw)");
+    }
+}
