@@ -1,7 +1,7 @@
 //! The time step in METHOD.md section 6's order, the stability guard, and the
 //! whole state.
 
-use crate::delta::{compute_stencils, interpolate_velocity_parallel, Spreader, Stencil};
+use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
 use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing, Stations};
 use crate::fluid::solver::{FieldStats, FluidSolver};
 use crate::grid::Grid;
@@ -9,6 +9,9 @@ use crate::pumping::Pumping;
 use crate::scene::{StructureKind, Scene};
 use crate::structure::{circle, tube, Structure, TubeGeometry};
 use crate::{Diagnostics, Error, State};
+
+/// With `threads = 0`, grids with fewer nodes than this run on one thread.
+pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
 
 /// Format version of [`State`].
 pub const STATE_VERSION: u32 = 1;
@@ -99,7 +102,14 @@ impl Simulation {
             ..Diagnostics::default()
         };
         let marks = CycleMarks { last_t: 0.0, last_flux_integral: vec![0.0; nstations], last_work: 0.0, cycle_index: 0 };
-        let threads = if scene.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { scene.threads };
+        let threads = match scene.threads {
+            // automatic: a grid this small spends more on handing work to a
+            // second thread than it saves (fast, 32k nodes: 1.8 ms/step on one
+            // thread, 2.5 on two), so it runs on one
+            0 if grid.len() < AUTO_THREADS_MIN_NODES => 1,
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        };
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
@@ -195,7 +205,7 @@ impl Simulation {
         // (2) forces F^n from X^n
         self.structure.compute_forces(&self.structure.points, &mut self.force);
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
-        compute_stencils(&self.grid, &self.structure.points, &mut self.stencils);
+        compute_stencils_parallel(&self.grid, &self.structure.points, &mut self.stencils, self.threads);
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         // (4) fluid step to u^{n+1}
         let stats = self.solver.step(&mut self.u, &mut self.f, dt);
@@ -208,7 +218,7 @@ impl Simulation {
             }
         }
         if !self.tracers.is_empty() {
-            compute_stencils(&self.grid, &self.tracers, &mut self.tracer_stencils);
+            compute_stencils_parallel(&self.grid, &self.tracers, &mut self.tracer_stencils, self.threads);
             interpolate_velocity_parallel(&self.grid, &self.tracer_stencils, &self.u, &mut self.velocity_at_tracers, self.threads);
             let box_len = [self.grid.lx, self.grid.ly, self.grid.lz];
             for (x, v) in self.tracers.iter_mut().zip(&self.velocity_at_tracers) {

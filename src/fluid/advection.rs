@@ -5,6 +5,7 @@
 //! the forward branch at u_j = 0 (section 6).
 
 use crate::grid::Grid;
+use crate::parallel::avx2_dispatch;
 
 /// One upwind term u_j * (one-sided difference of u_c) * (1/h), without a
 /// branch: for u_j > 0 the forward part is exactly zero and vice versa, so the
@@ -40,10 +41,10 @@ impl Neighbours {
     }
 }
 
+avx2_dispatch! {
 /// A(u)_c for all three components along the line (i, j), written into
 /// `out[c]` (length Nz each). The upwind choice depends only on u_j at the
 /// node, so it is made once for the three components.
-#[inline]
 pub fn advect_line(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [Vec<f64>; 3]) {
     let nz = grid.nz;
     let inv_h = 1.0 / grid.h;
@@ -77,4 +78,5 @@ pub fn advect_line(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [Ve
             o[nz - 1] = term(nz - 1, nz - 2, 0);
         }
     }
+}
 }
