@@ -202,10 +202,19 @@ impl Simulation {
         if let (Some(p), Some(t)) = (&self.pumping, &mut self.structure.tethers) {
             p.update_targets(self.phase, self.amplitude, self.duty, t);
         }
-        // (2) forces F^n from X^n
-        self.structure.compute_forces(&self.structure.points, &mut self.force);
+        // (2) forces F^n from X^n, and the delta stencils at X^n: both only read
+        // the points, so with threads the two run side by side
+        let (structure, force, stencils, grid) = (&self.structure, &mut self.force, &mut self.stencils, &self.grid);
+        if self.threads > 1 {
+            rayon::join(
+                || structure.compute_forces(&structure.points, force),
+                || compute_stencils_parallel(grid, &structure.points, stencils, 1),
+            );
+        } else {
+            structure.compute_forces(&structure.points, force);
+            compute_stencils_parallel(grid, &structure.points, stencils, 1);
+        }
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
-        compute_stencils_parallel(&self.grid, &self.structure.points, &mut self.stencils, self.threads);
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         // (4) fluid step to u^{n+1}
         let stats = self.solver.step(&mut self.u, &mut self.f, dt);
