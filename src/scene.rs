@@ -371,23 +371,40 @@ impl Scene {
     /// as JSON (numbers, true/false, arrays) or else as a string; the scene is
     /// re-validated and left unchanged on error.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), Error> {
-        let key = ALIASES.iter().find(|(a, _)| *a == key).map(|(_, k)| *k).unwrap_or(key);
+        self.set_many(&[(key, value)])
+    }
+
+    /// The JSON key an accepted alias stands for (`duty` -> `d`), else the key.
+    pub fn canonical_key(key: &str) -> &str {
+        ALIASES.iter().find(|(a, _)| *a == key).map(|(_, k)| *k).unwrap_or(key)
+    }
+
+    /// Sets several parameters, then validates once: a change that is only valid
+    /// together (Nx, Ny and Nz of a new grid) goes through. On error the scene
+    /// is left unchanged.
+    pub fn set_many<K: AsRef<str>, V: AsRef<str>>(&mut self, changes: &[(K, V)]) -> Result<(), Error> {
         let mut map = match serde_json::to_value(&*self) {
             Ok(serde_json::Value::Object(m)) => m,
             _ => unreachable!("a scene serialises to an object"),
         };
-        if key != "h" && !map.contains_key(key) {
-            return Err(Error::UnknownKey { key: key.to_string(), known: Scene::keys().join(", ") });
+        for (key, value) in changes {
+            let (key, value) = (key.as_ref(), value.as_ref());
+            let key = Scene::canonical_key(key);
+            if key != "h" && !map.contains_key(key) {
+                return Err(Error::UnknownKey { key: key.to_string(), known: Scene::keys().join(", ") });
+            }
+            let v: serde_json::Value =
+                serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
+            map.insert(key.to_string(), v);
+            // A changed grid or box makes a stored spacing stale: derive it anew.
+            if key != "h" {
+                map.remove("h");
+            }
+            // read each change on its own, so a type error names its key
+            serde_json::from_value::<Scene>(serde_json::Value::Object(map.clone()))
+                .map_err(|e| Error::invalid(key, value, format!("a value of the key's type ({e})")))?;
         }
-        let v: serde_json::Value =
-            serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
-        map.insert(key.to_string(), v);
-        // A changed grid or box makes a stored spacing stale: derive it anew.
-        if key != "h" {
-            map.remove("h");
-        }
-        let s: Scene = serde_json::from_value(serde_json::Value::Object(map))
-            .map_err(|e| Error::invalid(key, value, format!("a value of the key's type ({e})")))?;
+        let s: Scene = serde_json::from_value(serde_json::Value::Object(map)).map_err(|e| Error::Parse(e.to_string()))?;
         s.validate()?;
         *self = s;
         Ok(())
@@ -592,6 +609,11 @@ mod tests {
         assert_eq!(s.frequency, 2.5);
         s.set("advection", "upwind_momentum_conserving").unwrap();
         assert_eq!(s.advection, Advection::UpwindMomentumConserving);
+        // a new grid goes through when its three sizes change together
+        let mut g = Scene::fast();
+        assert!(g.set("Nx", "32").is_err());
+        g.set_many(&[("Nx", "32"), ("Ny", "32"), ("Nz", "256")]).unwrap();
+        assert_eq!((g.nx, g.spacing()), (32, 0.125));
         let r = Scene::fast().refined(2.0).unwrap();
         assert_eq!((r.nx, r.nz, r.m1, r.m2, r.dt), (32, 256, 80, 129, 0.002));
     }

@@ -88,13 +88,22 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
     }
 }
 
-/// Loads a scene, applies the `--set` pairs in order, then `--refine`; an
-/// error names the pair or the option.
+/// Loads a scene, applies the `--set` pairs together (validated once, so a new
+/// grid's Nx, Ny, Nz can change at once), then `--refine`; an error names the
+/// option.
 pub fn load_scene(name: &str, changes: &Changes) -> Result<Scene, String> {
     let mut scene = Scene::load(name).map_err(|e| e.to_string())?;
-    for (k, v) in &changes.set {
-        scene.set(k, v).map_err(|e| format!("--set {k}={v}: {e}"))?;
-    }
+    scene.set_many(&changes.set).map_err(|e| {
+        // quote the pair the error is about, when it names one
+        let named = match &e {
+            tubepump::Error::InvalidParameter { key, .. } | tubepump::Error::UnknownKey { key, .. } => Some(key.as_str()),
+            _ => None,
+        };
+        match changes.set.iter().find(|(k, _)| Some(Scene::canonical_key(k)) == named) {
+            Some((k, v)) => format!("--set {k}={v}: {e}"),
+            None => format!("--set: {e}"),
+        }
+    })?;
     if let Some(f) = changes.refine {
         scene = scene.refined(f).map_err(|e| format!("--refine {f}: {e}"))?;
     }
