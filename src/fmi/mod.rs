@@ -11,6 +11,9 @@ pub mod logger;
 pub mod uri;
 pub mod variables;
 
+#[cfg(test)]
+mod tests;
+
 use std::path::PathBuf;
 
 pub use logger::Logger;
