@@ -141,7 +141,7 @@ const STATE_MAGIC: &[u8; 8] = b"FMI2STAT";
 const STATE_FORMAT: u32 = 1;
 
 impl<S> FmuState<S> {
-    fn to_bytes<M: FmiModel<Snapshot = S>>(&mut self) -> &[u8] {
+    fn serialized<M: FmiModel<Snapshot = S>>(&mut self) -> &[u8] {
         if self.bytes.is_none() {
             let model = M::snapshot_to_bytes(&self.model);
             let mut b = Vec::with_capacity(model.len() + 64);
@@ -849,7 +849,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmiModel>(c: fmi2Component, state: fm
                 return Status::Error;
             }
             let s = &mut *(state as *mut FmuState<M::Snapshot>);
-            *size = s.to_bytes::<M>().len();
+            *size = s.serialized::<M>().len();
             Status::Ok
         })
     }
@@ -869,7 +869,7 @@ pub unsafe fn serialize_fmu_state<M: FmiModel>(c: fmi2Component, state: fmi2FMUs
                 return Status::Error;
             }
             let s = &mut *(state as *mut FmuState<M::Snapshot>);
-            let bytes = s.to_bytes::<M>();
+            let bytes = s.serialized::<M>();
             if size < bytes.len() {
                 inst.logger.error(&format!(
                     "{F}: the buffer has {size} bytes but the state needs {} (ask fmi2SerializedFMUstateSize)",
