@@ -1,7 +1,7 @@
 //! The time step in METHOD.md section 6's order, the stability guard, and the
 //! whole state.
 
-use crate::delta::{compute_stencils, interpolate_velocity_parallel, Spreader, Stencil};
+use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
 use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing, Stations};
 use crate::fluid::solver::{FieldStats, FluidSolver};
 use crate::grid::Grid;
@@ -9,6 +9,9 @@ use crate::pumping::Pumping;
 use crate::scene::{StructureKind, Scene};
 use crate::structure::{circle, tube, Structure, TubeGeometry};
 use crate::{Diagnostics, Error, State};
+
+/// With `threads = 0`, grids with fewer nodes than this run on one thread.
+pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
 
 /// Format version of [`State`].
 pub const STATE_VERSION: u32 = 1;
@@ -99,7 +102,14 @@ impl Simulation {
             ..Diagnostics::default()
         };
         let marks = CycleMarks { last_t: 0.0, last_flux_integral: vec![0.0; nstations], last_work: 0.0, cycle_index: 0 };
-        let threads = if scene.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { scene.threads };
+        let threads = match scene.threads {
+            // automatic: a grid this small gains nothing from a second thread
+            // (fast, 32k nodes: 1.64 ms/step on one, 1.59 on two), so it
+            // leaves the other core free
+            0 if grid.len() < AUTO_THREADS_MIN_NODES => 1,
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        };
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
@@ -192,10 +202,19 @@ impl Simulation {
         if let (Some(p), Some(t)) = (&self.pumping, &mut self.structure.tethers) {
             p.update_targets(self.phase, self.amplitude, self.duty, t);
         }
-        // (2) forces F^n from X^n
-        self.structure.compute_forces(&self.structure.points, &mut self.force);
+        // (2) forces F^n from X^n, and the delta stencils at X^n: both only read
+        // the points, so with threads the two run side by side
+        let (structure, force, stencils, grid) = (&self.structure, &mut self.force, &mut self.stencils, &self.grid);
+        if self.threads > 1 {
+            rayon::join(
+                || structure.compute_forces(&structure.points, force),
+                || compute_stencils_parallel(grid, &structure.points, stencils, 1),
+            );
+        } else {
+            structure.compute_forces(&structure.points, force);
+            compute_stencils_parallel(grid, &structure.points, stencils, 1);
+        }
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
-        compute_stencils(&self.grid, &self.structure.points, &mut self.stencils);
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         // (4) fluid step to u^{n+1}
         let stats = self.solver.step(&mut self.u, &mut self.f, dt);
@@ -208,7 +227,7 @@ impl Simulation {
             }
         }
         if !self.tracers.is_empty() {
-            compute_stencils(&self.grid, &self.tracers, &mut self.tracer_stencils);
+            compute_stencils_parallel(&self.grid, &self.tracers, &mut self.tracer_stencils, self.threads);
             interpolate_velocity_parallel(&self.grid, &self.tracer_stencils, &self.u, &mut self.velocity_at_tracers, self.threads);
             let box_len = [self.grid.lx, self.grid.ly, self.grid.lz];
             for (x, v) in self.tracers.iter_mut().zip(&self.velocity_at_tracers) {

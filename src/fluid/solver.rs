@@ -19,7 +19,7 @@
 use super::advection::{advect_line, Neighbours};
 use super::symbols::Symbols;
 use crate::grid::Grid;
-use crate::parallel::{each_part, range, Shared};
+use crate::parallel::{avx2_dispatch, each_part, range, Shared};
 use crate::scene::{Advection, Scheme};
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
@@ -53,6 +53,57 @@ pub struct FieldStats {
     pub sum_sq: f64,
     /// sum over nodes of u_z
     pub sum_uz: f64,
+}
+
+avx2_dispatch! {
+/// Statistics of one z line of the three components. Four independent
+/// accumulators so the loop vectorises; a non-finite value makes the sum of
+/// squares non-finite, so it needs no test of its own.
+fn line_stats(a: &[f64], b: &[f64], w: &[f64]) -> LineStats {
+    let (mut ms, mut mc, mut sq, mut sz) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
+    let n = a.len();
+    let body = n - n % 4;
+    for ((x4, y4), z4) in a[..body].chunks_exact(4).zip(b[..body].chunks_exact(4)).zip(w[..body].chunks_exact(4)) {
+        for q in 0..4 {
+            let (x, y, z) = (x4[q], y4[q], z4[q]);
+            let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+            let sum = ax + ay + az;
+            ms[q] = if sum > ms[q] { sum } else { ms[q] };
+            let m = if ax > ay { ax } else { ay };
+            let m = if az > m { az } else { m };
+            mc[q] = if m > mc[q] { m } else { mc[q] };
+            sq[q] += x * x + y * y + z * z;
+            sz[q] += z;
+        }
+    }
+    for k in body..n {
+        let (x, y, z) = (a[k], b[k], w[k]);
+        ms[0] = ms[0].max(x.abs() + y.abs() + z.abs());
+        mc[0] = mc[0].max(x.abs().max(y.abs()).max(z.abs()));
+        sq[0] += x * x + y * y + z * z;
+        sz[0] += z;
+    }
+    let sum_sq = (sq[0] + sq[1]) + (sq[2] + sq[3]);
+    LineStats {
+        finite: sum_sq.is_finite(),
+        max_sum: ms.iter().fold(0.0, |m, v| m.max(*v)),
+        max_component: mc.iter().fold(0.0, |m, v| m.max(*v)),
+        sum_sq,
+        sum_uz: (sz[0] + sz[1]) + (sz[2] + sz[3]),
+    }
+}
+}
+
+avx2_dispatch! {
+/// r = rho u/dt - rho A + f along a z line; f is consumed (zeroed).
+fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], f: &mut [f64], r: &mut [f64]) {
+    let n = r.len();
+    let (u, a, f) = (&u[..n], &a[..n], &mut f[..n]);
+    for k in 0..n {
+        r[k] = rho_dt * u[k] - rho * a[k] + f[k];
+        f[k] = 0.0;
+    }
+}
 }
 
 /// Per-line partial results, reduced in line order (thread-count independent).
@@ -164,10 +215,7 @@ impl FluidSolver {
                 let line = &mut lines[c][..nz];
                 if advect {
                     let a = &scratch[c][..nz];
-                    for k in 0..nz {
-                        line[k] = rho_dt * ul[k] - rho * a[k] + fl[k];
-                        fl[k] = 0.0;
-                    }
+                    rhs_line(rho_dt, rho, ul, a, fl, line);
                     // a separate loop: the ordered sum would keep the one above scalar
                     if momentum_conserving {
                         sums[c] = a.iter().sum();
@@ -194,7 +242,7 @@ impl FluidSolver {
         for c in 0..3 {
             self.transform_xy(c, false);
         }
-        self.inverse_all(u)
+        self.inverse_all(u, true)
     }
 
     /// z transforms of the three components, lines filled by
@@ -241,7 +289,7 @@ impl FluidSolver {
 
     /// Inverse z transforms of the three components from (kz, i, j) into `u`,
     /// normalised already, with the field statistics.
-    fn inverse_all(&mut self, u: &mut [Vec<f64>; 3]) -> FieldStats {
+    fn inverse_all(&mut self, u: &mut [Vec<f64>; 3], with_stats: bool) -> FieldStats {
         let (nxy, nz, nzc) = (self.grid.nx * self.grid.ny, self.grid.nz, self.nzc);
         let nparts = self.parts.len();
         let out = [Shared::new(&mut u[0]), Shared::new(&mut u[1]), Shared::new(&mut u[2])];
@@ -268,19 +316,11 @@ impl FluidSolver {
                         inverse_z(c2r, &mut tile[o..o + nzc], ul, &mut p.real_scratch);
                     }
                 }
-                for l in g0..g1 {
+                for l in (g0..g1).filter(|_| with_stats) {
                     let r = l * nz..(l + 1) * nz;
                     // SAFETY: as above; read back what this part just wrote
                     let (a, b, w) = unsafe { (out[0].slice(r.clone()), out[1].slice(r.clone()), out[2].slice(r)) };
-                    let mut s = LineStats { finite: true, ..LineStats::default() };
-                    for k in 0..nz {
-                        let (x, y, z) = (a[k], b[k], w[k]);
-                        s.finite &= x.is_finite() & y.is_finite() & z.is_finite();
-                        s.max_sum = s.max_sum.max(x.abs() + y.abs() + z.abs());
-                        s.max_component = s.max_component.max(x.abs().max(y.abs()).max(z.abs()));
-                        s.sum_sq += x * x + y * y + z * z;
-                        s.sum_uz += z;
-                    }
+                    let s = line_stats(a, b, w);
                     // SAFETY: line l belongs to this part only
                     unsafe { stats.write(l, s) };
                 }
@@ -407,14 +447,15 @@ impl FluidSolver {
     }
 
     /// Exactly the transforms of one step (three forward, three inverse, with
-    /// their transposes) on the solver's own buffers, for the bench's FFT floor.
+    /// their transposes, without the guard's statistics) on the solver's own
+    /// buffers, for the bench's FFT floor.
     /// Leaves `u` untouched (the inverse lands in `sink`, one field long).
     pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3], sink: &mut [Vec<f64>; 3]) {
         self.forward(u);
         for c in 0..3 {
             self.transform_xy(c, false);
         }
-        self.inverse_all(sink);
+        self.inverse_all(sink, false);
     }
 
     /// max over modes of |d . u_hat| relative to |d| |u_hat|: the discrete
@@ -444,17 +485,15 @@ impl FluidSolver {
     }
 }
 
-/// out (cols x rows) = transpose of a (rows x cols), row-major.
+/// out (cols x rows) = transpose of a (rows x cols), row-major. The planes are
+/// small (one kz plane, 16 KiB on the paper grid) and stay in L1, so no blocking.
 #[inline]
 fn transpose(a: &[Complex64], out: &mut [Complex64], rows: usize, cols: usize) {
-    const B: usize = 8;
-    for r0 in (0..rows).step_by(B) {
-        for c0 in (0..cols).step_by(B) {
-            for r in r0..(r0 + B).min(rows) {
-                for c in c0..(c0 + B).min(cols) {
-                    out[c * rows + r] = a[r * cols + c];
-                }
-            }
+    assert!(a.len() == rows * cols && out.len() == rows * cols);
+    for (r, row) in a.chunks_exact(cols).enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            // SAFETY: c < cols and r < rows, so c*rows + r < rows*cols = out.len()
+            unsafe { *out.get_unchecked_mut(c * rows + r) = *v };
         }
     }
 }
