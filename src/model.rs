@@ -843,7 +843,23 @@ mod tests {
                 assert_eq!(Some(value), var.info().start.map(Value::from_start));
             }
         }
-        let _ = VarType::Real;
+        // Every variable, outputs and calculated parameters included, reads back
+        // with its type from a built simulation (fast scene).
+        let log = Logger::silent();
+        let mut m = TubePump::instantiate(None);
+        m.set(&[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))], Phase::Setup, &log)
+            .unwrap();
+        m.exit_initialization(&log).unwrap();
+        m.do_step(0.0, 0.008, &log).unwrap();
+        for var in Var::ALL {
+            let value = m.get(var as usize, &log).unwrap();
+            assert_eq!(value.ty(), var.info().ty, "{}", var.info().name);
+            if let Value::Real(x) = value {
+                assert!(x.is_finite(), "{} = {x}", var.info().name);
+            }
+        }
+        assert_eq!(m.get(Var::Substeps as usize, &log).unwrap(), Value::Integer(2));
+        assert_eq!(VarType::Real.name(), "Real");
     }
 
     #[test]
