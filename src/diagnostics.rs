@@ -28,6 +28,12 @@ pub struct Diagnostics {
     pub cycles: u64,
     /// box mean of u_z, cm/s
     pub mean_uz: f64,
+    /// total z force of the wall on the fluid in the last step (the tethers':
+    /// the elastic terms sum to zero), dyne
+    pub wall_force_z: f64,
+    /// z momentum per time the advection term added in the last step (upwind
+    /// does not conserve momentum; METHOD.md section 3), dyne
+    pub advection_force_z: f64,
     /// lumen disc area used by the flux, cm^2
     pub disc_area: f64,
     /// R - distance to the axis, mean over the ring nearest z_c, cm (positive = compressed)

@@ -265,6 +265,8 @@ pub struct LastStep {
 /// A built simulation and what it was built from.
 struct Run {
     sim: Simulation,
+    /// the rollback point of fmi2DoStep, reused from step to step
+    step_start: State,
     /// the scene in use (parameters and forcing applied)
     scene: Scene,
     built_from: Values,
@@ -390,6 +392,7 @@ impl TubePump {
             self.time = self.start_time;
             self.last = LastStep::default();
             self.run = Some(Run {
+                step_start: sim.save_state(),
                 sim,
                 scene,
                 built_from: self.values.clone(),
@@ -610,14 +613,15 @@ impl FmiModel for TubePump {
         // Equal substeps no longer than dt (a step that is a multiple of dt up to
         // rounding takes exactly that many), as Simulation::advance_to takes them.
         let (n0, _) = crate::simulation::substeps(h, dt);
-        let start = run.sim.save_state();
+        run.sim.save_state_into(&mut run.step_start);
+        let start = &run.step_start;
         let entropy0 = run.sim.diagnostics().entropy;
         let mut failure: Option<(Error, u64)> = None;
         for attempt in 0..=max_retries {
             let n = n0 << attempt;
             if let Some((e, _)) = &failure {
                 run.sim
-                    .restore_state(&start)
+                    .restore_state(start)
                     .map_err(|e| ModelError::error(format!("cannot go back to the step's start: {}", describe(&e))))?;
                 log.event(&format!(
                     "step from t = {t} s unstable ({e}); retry {attempt} of {max_retries} from its start with {n} substeps of {} s",
@@ -628,7 +632,7 @@ impl FmiModel for TubePump {
             if [f, a, d] != target {
                 // The inputs hold over the communication step (canInterpolateInputs=false).
                 if let Err(e) = run.sim.set_forcing(target[0], target[1], target[2]) {
-                    run.sim.restore_state(&start).ok();
+                    run.sim.restore_state(start).ok();
                     return Err(ModelError::discard(format!("{}; the FMU stays at t = {t} s", describe(&e))));
                 }
             }
@@ -653,13 +657,13 @@ impl FmiModel for TubePump {
                 }
                 Err(e @ Error::Unstable { .. }) => failure = Some((e, n)),
                 Err(e) => {
-                    run.sim.restore_state(&start).ok();
+                    run.sim.restore_state(start).ok();
                     return Err(ModelError::error(format!("step from t = {t} s failed: {}", describe(&e))));
                 }
             }
         }
         run.sim
-            .restore_state(&start)
+            .restore_state(start)
             .map_err(|e| ModelError::error(format!("cannot go back to the step's start: {}", describe(&e))))?;
         let (e, n) = failure.expect("the loop ran at least once");
         Err(ModelError::discard(format!(
@@ -708,13 +712,12 @@ impl FmiModel for TubePump {
                 };
                 let mut run = match reused {
                     Some(r) => r,
-                    None => Run {
-                        sim: Simulation::new(scene.clone()).map_err(|e| {
+                    None => {
+                        let sim = Simulation::new(scene.clone()).map_err(|e| {
                             ModelError::error(format!("cannot build the state's simulation: {}", describe(&e)))
-                        })?,
-                        scene,
-                        built_from: rs.built_from.clone(),
-                    },
+                        })?;
+                        Run { step_start: sim.save_state(), sim, scene, built_from: rs.built_from.clone() }
+                    }
                 };
                 if let Err(e) = run.sim.restore_state(&rs.state) {
                     // restore_state refuses before it changes anything: keep what we had

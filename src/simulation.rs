@@ -266,7 +266,7 @@ impl Simulation {
     fn measure(&mut self, dt: f64, stats: FieldStats) -> Result<(), Error> {
         let h = self.grid.h;
         let n = self.grid.len();
-        let FieldStats { finite, max_sum, max_component: max_c, sum_sq: sq, sum_uz } = stats;
+        let FieldStats { finite, max_sum, max_component: max_c, sum_sq: sq, sum_uz, advection_force_z } = stats;
         let uz = &self.u[2];
         let d = &mut self.diag;
         let unstable = |what: &str, value: f64, limit: f64| Error::Unstable {
@@ -289,6 +289,8 @@ impl Simulation {
         // over nodes and components, as the reference defines it
         d.u_rms = (sq / (3 * n) as f64).sqrt();
         d.mean_uz = sum_uz / n as f64;
+        d.advection_force_z = advection_force_z;
+        d.wall_force_z = self.force.iter().zip(&self.structure.weight).map(|(f, w)| f[2] * w).sum();
         if cfl >= self.scene.cfl_limit {
             return Err(unstable("the CFL number dt*max(|u|+|v|+|w|)/h", cfl, self.scene.cfl_limit));
         }
@@ -377,6 +379,25 @@ impl Simulation {
             diagnostics: self.diag.clone(),
             cycle_marks: self.marks.clone(),
         }
+    }
+
+    /// As [`Simulation::save_state`], into an existing state whose buffers are
+    /// reused (no allocation once it has the right sizes): for a rollback point
+    /// taken before every communication step.
+    pub fn save_state_into(&self, s: &mut State) {
+        s.version = STATE_VERSION;
+        (s.nx, s.ny, s.nz) = (self.grid.nx, self.grid.ny, self.grid.nz);
+        s.t = self.diag.t;
+        s.step = self.diag.step;
+        s.phase = self.phase;
+        (s.frequency, s.amplitude, s.duty) = (self.frequency, self.amplitude, self.duty);
+        for c in 0..3 {
+            s.u[c].clone_from(&self.u[c]);
+        }
+        s.points.clone_from(&self.structure.points);
+        s.tracers.clone_from(&self.tracers);
+        s.diagnostics.clone_from(&self.diag);
+        s.cycle_marks.clone_from(&self.marks);
     }
 
     /// Restores a state saved from a simulation of the same scene; continuing

@@ -114,6 +114,10 @@ fn continuing_from_a_restored_state_is_bit_identical() {
     let mut a = sim(scene.clone());
     run(&mut a, 30);
     let saved = a.save_state();
+    // saving into a state of another history gives the same state
+    let mut into = sim(scene.clone()).save_state();
+    a.save_state_into(&mut into);
+    assert_eq!(into, saved);
     a.set_forcing(3.0, 0.5, 0.4).unwrap();
     run(&mut a, 30);
     for (how, state) in [
@@ -145,4 +149,37 @@ fn thread_count_does_not_change_the_result() {
     run(&mut one, 20);
     run(&mut two, 20);
     assert_same(&one, &two);
+}
+
+/// The fluid's z momentum P = rho h^3 sum u_z changes per step by dt times the
+/// wall's total force plus what the advection term adds: exactly the force with
+/// `upwind_momentum_conserving`, and with `upwind` the difference is the
+/// numerical term METHOD.md section 3 asks to measure (reported as
+/// `advection_force_z`).
+#[test]
+fn momentum_changes_by_the_wall_force_plus_the_advection_term() {
+    for advection in ["upwind", "upwind_momentum_conserving"] {
+        let mut s = Scene::fast();
+        s.set("advection", advection).unwrap();
+        let mut c = sim(s);
+        let cell = c.grid().cell_volume();
+        let nodes = c.grid().len() as f64;
+        let momentum = |c: &Simulation| c.scene().rho * c.diagnostics().mean_uz * nodes * cell;
+        let mut adv_seen = 0.0f64;
+        for step in 0..60 {
+            let before = momentum(&c);
+            c.step().unwrap();
+            let d = c.diagnostics();
+            let rate = (momentum(&c) - before) / d.dt;
+            let want = d.wall_force_z + d.advection_force_z;
+            let scale = d.wall_force_z.abs() + d.advection_force_z.abs() + 1e-12;
+            assert!((rate - want).abs() <= 1e-9 * scale.max(1.0), "{advection} step {step}: dP/dt {rate} vs {want}");
+            adv_seen = adv_seen.max(d.advection_force_z.abs());
+        }
+        if advection == "upwind" {
+            assert!(adv_seen > 0.0, "upwind should not conserve momentum exactly");
+        } else {
+            assert_eq!(adv_seen, 0.0);
+        }
+    }
 }

@@ -53,6 +53,9 @@ pub struct FieldStats {
     pub sum_sq: f64,
     /// sum over nodes of u_z
     pub sum_uz: f64,
+    /// momentum per time that the advection term added along z (its box sum
+    /// times -rho h^3; 0 when momentum-conserving or off), dyne
+    pub advection_force_z: f64,
 }
 
 avx2_dispatch! {
@@ -217,7 +220,8 @@ impl FluidSolver {
                     let a = &scratch[c][..nz];
                     rhs_line(rho_dt, rho, ul, a, fl, line);
                     // a separate loop: the ordered sum would keep the one above scalar
-                    if momentum_conserving {
+                    // (z always: the momentum the term adds is a diagnostic)
+                    if momentum_conserving || c == 2 {
                         sums[c] = a.iter().sum();
                     }
                 } else {
@@ -229,6 +233,11 @@ impl FluidSolver {
             }
             sums
         });
+        // momentum per time the advection term adds to the fluid along z, dyne
+        let advection_force_z = match self.advection {
+            Advection::Upwind => -rho * self.line_sums.iter().map(|s| s[2]).sum::<f64>() * grid.cell_volume(),
+            Advection::UpwindMomentumConserving | Advection::Off => 0.0,
+        };
         for c in 0..3 {
             if self.advection == Advection::UpwindMomentumConserving {
                 // Removing A's box mean changes only the k = 0 coefficient, where
@@ -242,7 +251,7 @@ impl FluidSolver {
         for c in 0..3 {
             self.transform_xy(c, false);
         }
-        self.inverse_all(u, true)
+        FieldStats { advection_force_z, ..self.inverse_all(u, true) }
     }
 
     /// z transforms of the three components, lines filled by
