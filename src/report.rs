@@ -133,6 +133,8 @@ pub fn columns(d: &Diagnostics, dim: Dimension) -> Vec<Column> {
     c.extend([
         Column::new("cycles", "1"),
         Column::new("mean_uz", "cm/s"),
+        Column::new("wall_force_z", "dyne"),
+        Column::new("advection_force_z", "dyne"),
         Column::new("wall_displacement", "cm"),
         Column::new("target_displacement", "cm"),
         Column::new(
@@ -166,6 +168,8 @@ pub fn values(d: &Diagnostics) -> Vec<f64> {
     v.extend([
         d.cycles as f64,
         d.mean_uz,
+        d.wall_force_z,
+        d.advection_force_z,
         d.wall_displacement,
         d.target_displacement,
         d.volume,
