@@ -10,7 +10,7 @@ out=docs/drift
 mkdir -p "$out"
 for adv in upwind upwind_momentum_conserving; do
     [ -s "$out/fast_$adv.csv" ] || target/release/tubepump run --scene fast --set advection=$adv \
-        --t-end 20 --every 5 --csv "$out/fast_$adv.csv" --quiet
+        --t-end 20 --every 25 --csv "$out/fast_$adv.csv" --quiet
 done
 bash scripts/setup_venv.sh > /dev/null
 .venv/bin/python scripts/plot_drift.py "$out"

@@ -34,6 +34,10 @@ pub struct Diagnostics {
     /// z momentum per time the advection term added in the last step (upwind
     /// does not conserve momentum; METHOD.md section 3), dyne
     pub advection_force_z: f64,
+    /// time integral of wall_force_z (right-endpoint rule), dyne s
+    pub wall_impulse_z: f64,
+    /// time integral of advection_force_z, dyne s
+    pub advection_impulse_z: f64,
     /// lumen disc area used by the flux, cm^2
     pub disc_area: f64,
     /// R - distance to the axis, mean over the ring nearest z_c, cm (positive = compressed)

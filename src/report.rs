@@ -135,6 +135,8 @@ pub fn columns(d: &Diagnostics, dim: Dimension) -> Vec<Column> {
         Column::new("mean_uz", "cm/s"),
         Column::new("wall_force_z", "dyne"),
         Column::new("advection_force_z", "dyne"),
+        Column::new("wall_impulse_z", "dyne.s"),
+        Column::new("advection_impulse_z", "dyne.s"),
         Column::new("wall_displacement", "cm"),
         Column::new("target_displacement", "cm"),
         Column::new(
@@ -170,6 +172,8 @@ pub fn values(d: &Diagnostics) -> Vec<f64> {
         d.mean_uz,
         d.wall_force_z,
         d.advection_force_z,
+        d.wall_impulse_z,
+        d.advection_impulse_z,
         d.wall_displacement,
         d.target_displacement,
         d.volume,

@@ -291,6 +291,8 @@ impl Simulation {
         d.mean_uz = sum_uz / n as f64;
         d.advection_force_z = advection_force_z;
         d.wall_force_z = self.force.iter().zip(&self.structure.weight).map(|(f, w)| f[2] * w).sum();
+        d.wall_impulse_z += dt * d.wall_force_z;
+        d.advection_impulse_z += dt * d.advection_force_z;
         if cfl >= self.scene.cfl_limit {
             return Err(unstable("the CFL number dt*max(|u|+|v|+|w|)/h", cfl, self.scene.cfl_limit));
         }

@@ -176,6 +176,10 @@ fn momentum_changes_by_the_wall_force_plus_the_advection_term() {
             assert!((rate - want).abs() <= 1e-9 * scale.max(1.0), "{advection} step {step}: dP/dt {rate} vs {want}");
             adv_seen = adv_seen.max(d.advection_force_z.abs());
         }
+        // and over the whole run, through the accumulated impulses
+        let d = c.diagnostics();
+        let total = d.wall_impulse_z + d.advection_impulse_z;
+        assert!((momentum(&c) - total).abs() <= 1e-9 * (d.wall_impulse_z.abs() + d.advection_impulse_z.abs()).max(1e-6), "{advection}: P {} vs impulses {total}", momentum(&c));
         if advection == "upwind" {
             assert!(adv_seen > 0.0, "upwind should not conserve momentum exactly");
         } else {
