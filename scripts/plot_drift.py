@@ -25,8 +25,8 @@ def load(adv):
 
 
 fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-lines = ["| advection | t [s] | mean u_z [cm/s] | from the wall [cm/s] | from advection [cm/s] | mean net flow, 5 stations [cm3/s] |",
-         "|---|---:|---:|---:|---:|---|"]
+lines = ["| advection | box-mean u_z at 20 s [cm/s] | from the wall | from advection | mean over 15-20 s [cm/s] | from the wall | from advection | mean net flow at 20 s, 5 stations [cm3/s] |",
+         "|---|---:|---:|---:|---:|---:|---:|---|"]
 for adv, style in [("upwind", "r"), ("upwind_momentum_conserving", "b")]:
     d = load(adv)
     # the fluid's momentum is exactly the sum of the two impulses (a test), so
@@ -37,7 +37,11 @@ for adv, style in [("upwind", "r"), ("upwind_momentum_conserving", "b")]:
     ax[0].plot(d["t"], wall, style + "--", lw=0.8, label=f"{adv}: wall force share")
     ax[0].plot(d["t"], adv_part, style + ":", lw=0.8, label=f"{adv}: advection share")
     flows = ", ".join(f"{v:+.3f}" for v in d["mean_flux"].values())
-    lines.append(f"| {adv} | {d['t'][-1]:.1f} | {d['mean_uz'][-1]:+.4f} | {wall[-1]:+.4f} | {adv_part[-1]:+.4f} | {flows} |")
+    late = d["t"] >= 15.0
+    lines.append(
+        f"| {adv} | {d['mean_uz'][-1]:+.4f} | {wall[-1]:+.4f} | {adv_part[-1]:+.4f} "
+        f"| {d['mean_uz'][late].mean():+.4f} | {wall[late].mean():+.4f} | {adv_part[late].mean():+.4f} | {flows} |"
+    )
     x = np.arange(len(d["mean_flux"])) + (0.2 if adv == "upwind" else -0.2)
     ax[1].bar(x, list(d["mean_flux"].values()), width=0.4, color=style, alpha=0.6, label=adv)
     ax[1].set_xticks(np.arange(len(d["mean_flux"])), [k.removeprefix("mean_flux_") for k in d["mean_flux"]])
