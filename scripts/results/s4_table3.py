@@ -1,0 +1,59 @@
+"""Study 4 (paper part) - Table 3 on the `paper` scene (32x32x256, dt = 0.001 s):
+the six frequencies 1.2, 2.45, 3.25, 4, 6.4, 7.1 Hz at a = 0.64, d = 0.5, with
+both advection options of METHOD.md 3 (`upwind`, the paper's, and
+`upwind_momentum_conserving`).
+
+    .venv/bin/python scripts/results/s4_table3.py [--targets 5,10,15,20] [--scheduler ADDR]
+
+The runs go in rounds: every point to 5 s, then every point to 10 s, ...; each
+point resumes from its saved FMU state (docs/results/table3_paper/scratch/, not
+committed) and its partial result (points/), so the script can be stopped and
+restarted at any time and extends the runs it finds. Writes
+docs/results/table3_paper.{csv,md,png} from whatever the points have reached."""
+import json
+import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+import common as C
+
+STUDY = "table3_paper"
+TABLE3 = {1.2: 1.0886, 2.45: -1.6662, 3.25: 0.0505, 4.0: 1.9867, 6.4: 0.0765, 7.1: -0.7076}
+ADVECTION = ["upwind", "upwind_momentum_conserving"]
+
+
+def task(name, t_end, frequency, advection):
+    scene = C.scene_file("paper", C.RESULTS / "scenes", advection=advection)
+    return C.long_task(STUDY, name, t_end, scene=scene, frequency=frequency, comm_step=0.004,
+                       save_every=1.0)
+
+
+def points(t_end):
+    return {f"f{f:g}_{adv}": dict(name=f"f{f:g}_{adv}", t_end=t_end, frequency=f, advection=adv)
+            for f in TABLE3 for adv in ADVECTION}
+
+
+def done(path, kw):
+    if not path.exists():
+        return False
+    r = json.load(open(path))
+    return r.get("t_reached", 0) >= kw["t_end"] - 1e-9 or "error" in r
+
+
+def main():
+    ap = C.cli(__doc__)
+    ap.add_argument("--targets", default="5,10,15,20,30,50")
+    args = ap.parse_args()
+    for adv in ADVECTION:  # the scene files, written once here (the tasks only read them)
+        C.scene_file("paper", C.RESULTS / "scenes", advection=adv)
+    if not args.report_only:
+        for target in [float(x) for x in args.targets.split(",")]:
+            C.sweep(STUDY, points(target), task, args.scheduler, args.workers, is_done=done)
+            import tables
+            tables.table3_report(STUDY, C.load_points(STUDY), TABLE3)
+    import tables
+    tables.table3_report(STUDY, C.load_points(STUDY), TABLE3)
+
+
+if __name__ == "__main__":
+    main()
