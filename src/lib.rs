@@ -20,6 +20,7 @@ pub mod scene;
 pub mod simulation;
 pub mod state;
 pub mod structure;
+pub mod vtk;
 
 pub use diagnostics::Diagnostics;
 pub use error::Error;

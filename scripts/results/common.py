@@ -351,7 +351,7 @@ def sweep(study: str, points: dict, func, scheduler: str | None = None,
                     print(f"[{study}] point {k} raised {e!r}", flush=True)
                     bar.update(1)
                     continue
-                _save(d / f"{k}.json", r)
+                _save(d / f"{k}.json", compact(r) if r.get("series") and "tail" not in r else r)
                 bar.update(1)
                 bar.set_postfix_str(f"{k}: {r.get('wall_s', 0):.0f}s", refresh=False)
             bar.close()
@@ -572,3 +572,60 @@ def long_task(study, key, t_end, scene="paper", frequency=4.0, amplitude=0.64, d
     finally:
         pump.free()
     return r
+
+
+TAIL_KEEP = ["flux_5", "wall_displacement", "target_displacement"]
+TAIL_MAX = 600
+
+
+def _round(v, digits=7):
+    if isinstance(v, float) and math.isfinite(v) and v != 0.0:
+        return float(f"{v:.{digits}g}")
+    return v
+
+
+def compact(r, sample=0.1):
+    """Shrinks a flow result for the repository: the series keeps the points on
+    the `sample` grid (with every running integral), the dense points after the
+    first off-grid one go to `tail` (TAIL_KEEP outputs only); values are
+    rounded to 7 significant digits (the integrals and t are kept exact)."""
+    s = r.get("series", {})
+    t = s.get("t", [])
+    if not t or r.get("compact"):
+        return r
+    on = [i for i, x in enumerate(t) if abs(x / sample - round(x / sample)) < 1e-6 or i == len(t) - 1]
+    dense = [i for i in range(len(t)) if i not in set(on)]
+    first_dense = dense[0] if dense else len(t)
+    tail_idx = list(range(first_dense, len(t)))
+    if len(tail_idx) > TAIL_MAX:  # decimate evenly (low frequencies: 5 cycles are long)
+        step = int(math.ceil(len(tail_idx) / TAIL_MAX))
+        tail_idx = tail_idx[::-1][::step][::-1]
+    new = {}
+    for k, v in s.items():
+        if len(v) != len(t):
+            new[k] = v
+            continue
+        keep_exact = k == "t" or k.startswith("int_")
+        new[k] = [v[i] if keep_exact else _round(v[i]) for i in on]
+    if tail_idx and "tail" not in r:
+        r["tail"] = {k: [s[k][i] if k == "t" else _round(s[k][i]) for i in tail_idx]
+                     for k in ["t"] + TAIL_KEEP if k in s}
+    r["series"] = new
+    r["compact"] = True
+    return r
+
+
+def compact_dir(study, limit=150_000):
+    for p in points_dir(study).glob("*.json"):
+        if p.stat().st_size > limit:
+            r = json.load(open(p))
+            if r.get("compact") and "tail" in r:  # again with the current limits
+                tl = r["tail"]
+                idx = list(range(len(tl["t"])))
+                if len(idx) > TAIL_MAX:
+                    step = int(math.ceil(len(idx) / TAIL_MAX))
+                    idx = idx[::-1][::step][::-1]
+                r["tail"] = {k: [v[i] for i in idx] for k, v in tl.items() if k == "t" or k in TAIL_KEEP}
+                _save(p, r)
+            elif not r.get("compact"):
+                _save(p, compact(r))

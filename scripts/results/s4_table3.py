@@ -8,7 +8,11 @@ both advection options of METHOD.md 3 (`upwind`, the paper's, and
 The runs go in rounds: every point to 5 s, then every point to 10 s, ...; each
 point resumes from its saved FMU state (docs/results/table3_paper/scratch/, not
 committed) and its partial result (points/), so the script can be stopped and
-restarted at any time and extends the runs it finds. Writes
+restarted at any time and extends the runs it finds. The communication step is
+the scene's dt (0.001 s), so the station integrals take every step (a first
+attempt sampled Q every 4 steps: after 2-3 s its right-end mean differed from
+the FMU's own integral mean_net_flow by 4-13 %, not yet explained; on `fast`
+the same sampling differs by 0.25 %). Writes
 docs/results/table3_paper.{csv,md,png} from whatever the points have reached."""
 import json
 import pathlib
@@ -24,7 +28,7 @@ ADVECTION = ["upwind", "upwind_momentum_conserving"]
 
 def task(name, t_end, frequency, advection):
     scene = C.scene_file("paper", C.RESULTS / "scenes", advection=advection)
-    return C.long_task(STUDY, name, t_end, scene=scene, frequency=frequency, comm_step=0.004,
+    return C.long_task(STUDY, name, t_end, scene=scene, frequency=frequency, comm_step=0.001,
                        save_every=1.0)
 
 
