@@ -23,12 +23,18 @@ import common as C
 STUDY = "convergence"
 T = 0.1
 # (scheme, R, dt) - dt is the actual step on that grid
-RUNS = [("volume_conserved", 1, 0.004), ("volume_conserved", 1, 0.002), ("volume_conserved", 1, 0.001),
+# The 64x64x512 grid blows up at dt = 0.001 and 0.0005 (CFL guard at steps 9
+# and 115: bending makes the stable dt fall like h^2.5, docs/stability.md), so
+# its runs use dt = 0.00025. Two ladders: dt = 0.00025 on every grid (spatial
+# error alone) and dt ~ h^2 (0.004, 0.001, 0.00025).
+RUNS = [("volume_conserved", 4, 0.00025), ("typical", 4, 0.00025),
+        ("volume_conserved", 1, 0.004), ("volume_conserved", 1, 0.002), ("volume_conserved", 1, 0.001),
+        ("volume_conserved", 1, 0.00025),
         ("volume_conserved", 2, 0.002), ("volume_conserved", 2, 0.001), ("volume_conserved", 2, 0.0005),
-        ("volume_conserved", 4, 0.001), ("volume_conserved", 4, 0.0005),
-        ("typical", 1, 0.002), ("typical", 2, 0.001), ("typical", 4, 0.0005),
-        ("typical", 1, 0.004), ("typical", 2, 0.002), ("typical", 4, 0.001)]
-REF = ("volume_conserved", 4, 0.0005)
+        ("volume_conserved", 2, 0.00025),
+        ("typical", 1, 0.004), ("typical", 1, 0.002), ("typical", 1, 0.00025),
+        ("typical", 2, 0.002), ("typical", 2, 0.001), ("typical", 2, 0.00025)]
+REF = ("volume_conserved", 4, 0.00025)
 
 
 def key(scheme, R, dt):
@@ -67,7 +73,7 @@ def main():
     args = C.cli(__doc__).parse_args()
     pts = {key(*r): dict(scheme=r[0], R=r[1], dt=r[2]) for r in RUNS}
     # the finest first (longest)
-    pts = dict(sorted(pts.items(), key=lambda kv: -kv[1]["R"] ** 3 / kv[1]["dt"]))
+    # in the order of RUNS (the 64 grid first: the longest)
     res = C.load_points(STUDY) if args.report_only else \
         C.sweep(STUDY, pts, task, args.scheduler, args.workers, args.force)
     import numpy as np
@@ -80,10 +86,10 @@ def main():
     h = 0.25  # coarsest grid spacing: all norms on its nodes
     rows, csv = [], []
     # eq. 2.40: ratios along dt refined with h
-    ladders = {("volume_conserved", "dt = 0.002 h/h_paper (paper's dt on its grid)"): [0.002, 0.001, 0.0005],
-               ("volume_conserved", "dt = 0.004 h/h_fast (the fast scene's dt)"): [0.004, 0.002, 0.001],
-               ("typical", "dt = 0.002 h/h_paper"): [0.002, 0.001, 0.0005],
-               ("typical", "dt = 0.004 h/h_fast"): [0.004, 0.002, 0.001]}
+    ladders = {("volume_conserved", "dt = 0.00025 on all grids"): [0.00025, 0.00025, 0.00025],
+               ("volume_conserved", "dt ~ h^2: 0.004, 0.001, 0.00025"): [0.004, 0.001, 0.00025],
+               ("typical", "dt = 0.00025 on all grids"): [0.00025, 0.00025, 0.00025],
+               ("typical", "dt ~ h^2: 0.004, 0.001, 0.00025"): [0.004, 0.001, 0.00025]}
     for (sch, label), dts in ladders.items():
         ks = [key(sch, R, dt) for R, dt in zip([1, 2, 4], dts)]
         if not all(k in U for k in ks):
@@ -144,7 +150,7 @@ def main():
     ax[1].legend(fontsize=7); ax[1].set_title("(3a) velocity at t = 0.1 s: error vs run time")
     # slice of w at the pump centre plane for the three vc grids
     k16 = int(round(15.0 / h))
-    for R, dt, c in [(1, 0.002, "C0"), (2, 0.001, "C1"), (4, 0.0005, "C2")]:
+    for R, dt, c in [(1, 0.00025, "C0"), (2, 0.00025, "C1"), (4, 0.00025, "C2")]:
         k = key("volume_conserved", R, dt)
         if k in U:
             ax[0].plot(np.arange(16) * h, U[k][0, :, 8, k16], "-o", color=c, ms=3,

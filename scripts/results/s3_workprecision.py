@@ -18,9 +18,13 @@ STUDY = "work_precision"
 T = 0.5
 RUNS = [("volume_conserved", 1, 0.008), ("volume_conserved", 1, 0.004), ("volume_conserved", 1, 0.002),
         ("volume_conserved", 1, 0.001), ("volume_conserved", 2, 0.002), ("volume_conserved", 2, 0.001),
-        ("volume_conserved", 2, 0.0005), ("volume_conserved", 4, 0.001),
+        ("volume_conserved", 2, 0.0005), ("volume_conserved", 2, 0.00025),
         ("typical", 1, 0.004), ("typical", 2, 0.002), ("typical", 2, 0.001)]
-REF = ("volume_conserved", 4, 0.001)
+# 64x64x512 needs dt <= ~3.5e-4 (bending: the stable dt falls like h^2.5, see
+# docs/stability.md); 2000 of its steps are the dearest point, run last and
+# used as the reference when there, else the finest 32x32x256 run.
+FINEST = ("volume_conserved", 4, 0.00025)
+REF2 = ("volume_conserved", 2, 0.00025)
 
 
 def task(scheme, R, dt):
@@ -38,11 +42,18 @@ def key(s, R, dt):
 
 
 def main():
-    args = C.cli(__doc__).parse_args()
+    ap = C.cli(__doc__)
+    ap.add_argument("--no-finest", action="store_true", help="skip the 64x64x512 run")
+    args = ap.parse_args()
     pts = {key(*r): dict(scheme=r[0], R=r[1], dt=r[2]) for r in RUNS}
     pts = dict(sorted(pts.items(), key=lambda kv: -kv[1]["R"] ** 3 / kv[1]["dt"]))
+    ap_finest = not args.report_only and not getattr(args, "no_finest", False)
     res = C.load_points(STUDY) if args.report_only else \
         C.sweep(STUDY, pts, task, args.scheduler, args.workers, args.force)
+    if ap_finest:
+        res = C.sweep(STUDY, {key(*FINEST): dict(scheme=FINEST[0], R=FINEST[1], dt=FINEST[2])}, task,
+                      args.scheduler, args.workers, args.force)
+    REF = FINEST if key(*FINEST) in res and res[key(*FINEST)]["finished"] else REF2
     ref = res.get(key(*REF))
     rows, csv = [], []
     for k, r in sorted(res.items(), key=lambda kv: kv[1]["wall_s"]):
@@ -62,7 +73,8 @@ def main():
                 ["scheme", "grid", "dt_s", "wall_s", "mean_net_flow_0.5s", "abs_err", "rel_err", "station_spread",
                  "mean_uz"], csv)
     md = (f"Mean net flow (1/t) int_0^t Q dt at z = 20 over the first two cycles at 4 Hz (t = {T} s), "
-          f"through the FMU, one thread; error against {REF[0]} 64x64x512, dt = {REF[2]:g} s\n\n")
+          f"through the FMU, one thread; error against {REF[0]} {16 * REF[1]}x{16 * REF[1]}x{128 * REF[1]}, "
+          f"dt = {REF[2]:g} s\n\n")
     md += C.md_table(["scheme", "grid", "dt [s]", "wall [s]", "f_ave(0.5 s)", "|error|", "relative",
                       "station spread", ""], rows, "{:.3g}")
     (C.RESULTS / "work_precision_flow.md").write_text(md)
