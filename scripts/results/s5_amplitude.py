@@ -14,7 +14,7 @@ import common as C
 import tables
 
 STUDY = "amplitude"
-FREQS = [0.5, 1.2, 2.0, 2.45, 3.25, 4.0, 5.0, 6.4, 7.1, 8.5]
+FREQS = [0.5, 1.2, 2.45, 3.25, 4.0, 6.4, 7.1]
 AMPS = [0.32, 0.48, 0.64]
 
 
@@ -22,7 +22,7 @@ def main():
     args = C.cli(__doc__).parse_args()
     freq = C.load_points("frequency_fast")
     pts = {C.fkey(f, a): dict(scene="fast", frequency=f, amplitude=a, t_end=20.0)
-           for f in FREQS for a in AMPS if not (a == 0.64 and C.fkey(f) in freq)}
+           for f in FREQS for a in AMPS if a != 0.64}  # a = 0.64: the frequency sweep's points
     res = C.load_points(STUDY) if args.report_only else \
         C.sweep(STUDY, pts, C.flow_task, args.scheduler, args.workers, args.force)
     for f in FREQS:

@@ -23,7 +23,7 @@ def main():
     FREQS = [float(x) for x in args.freqs.split(",")]
     freq = C.load_points("frequency_fast")
     pts = {C.fkey(f, 0.64, d): dict(scene="fast", frequency=f, duty=d, t_end=20.0)
-           for f in FREQS for d in DUTIES if not (d == 0.5 and C.fkey(f) in freq)}
+           for f in FREQS for d in DUTIES if d != 0.5}  # d = 0.5: the frequency sweep's points
     res = C.load_points(STUDY) if args.report_only else \
         C.sweep(STUDY, pts, C.flow_task, args.scheduler, args.workers, args.force)
     for f in FREQS:
