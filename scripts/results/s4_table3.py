@@ -5,7 +5,8 @@ both advection options of METHOD.md 3 (`upwind`, the paper's, and
 
     .venv/bin/python scripts/results/s4_table3.py [--targets 5,10,15,20] [--scheduler ADDR]
 
-The runs go in rounds: every point to 5 s, then every point to 10 s, ...; each
+The runs go in rounds: every upwind point to 5 s, every momentum-conserving
+point to 5 s, then the same to 10 s, ...; each
 point resumes from its saved FMU state (docs/results/table3_paper/scratch/, not
 committed) and its partial result (points/), so the script can be stopped and
 restarted at any time and extends the runs it finds. The communication step is
@@ -32,9 +33,9 @@ def task(name, t_end, frequency, advection):
                        save_every=1.0)
 
 
-def points(t_end):
+def points(t_end, advections=ADVECTION):
     return {f"f{f:g}_{adv}": dict(name=f"f{f:g}_{adv}", t_end=t_end, frequency=f, advection=adv)
-            for f in TABLE3 for adv in ADVECTION}
+            for f in TABLE3 for adv in advections}
 
 
 def done(path, kw):
@@ -52,7 +53,9 @@ def main():
         C.scene_file("paper", C.RESULTS / "scenes", advection=adv)
     if not args.report_only:
         for target in [float(x) for x in args.targets.split(",")]:
-            C.sweep(STUDY, points(target), task, args.scheduler, args.workers, is_done=done)
+            # the paper's advection first, then the other, to the same time
+            for adv in ADVECTION:
+                C.sweep(STUDY, points(target, [adv]), task, args.scheduler, args.workers, is_done=done)
             import tables
             tables.table3_report(STUDY, C.load_points(STUDY), TABLE3)
     import tables

@@ -51,6 +51,14 @@ def dt_estimate(kt, ks, kb):
     return 2 * math.sqrt(RHO * H / (C_DELTA * K))
 
 
+def dt_cfl(a=0.64, f=4.0, d=0.5):
+    """The CFL guard on the flow the forcing asks for: the target at the pump
+    centre moves inward at up to pi a f / d (A = (a/2)(1 - cos(2 pi s/d))), the
+    fluid follows at about that speed along a radius, so |u| + |v| reaches
+    sqrt(2) pi a f / d on the diagonals: dt < h / (sqrt(2) pi a f / d)."""
+    return H / (math.sqrt(2) * math.pi * a * f / d)
+
+
 def stable(dt, window, **params):
     k = max(1, int(round(0.02 / dt)))
     comm = dt * k
@@ -161,14 +169,17 @@ def main():
         lo, hi = r["dt_stable"], r["dt_unstable"]
         Kt, Ks, Kb = r["K"]
         msg = r["guard_message"][0][2] if r["guard_message"] else ""
+        both = min(est, dt_cfl())
         rows.append([r["which"], r["scale"], lo if lo else float("nan"), hi if hi else float("nan"), est,
-                     (lo / est) if lo else float("nan"), f"{Kt:.3g} / {Ks:.3g} / {Kb:.3g}", msg[:160]])
+                     (lo / est) if lo else float("nan"), both, (lo / both) if lo else float("nan"),
+                     f"{Kt:.3g} / {Ks:.3g} / {Kb:.3g}", msg[:160]])
         csv.append([r["which"], r["scale"], lo, hi, est, Kt, Ks, Kb, len(r["tried"]), r["wall_s"], msg])
     rows.sort(key=lambda x: (x[0], x[1]))
     C.write_csv(C.RESULTS / "stability.csv", ["kappa", "scale", "dt_stable_s", "dt_unstable_s", "dt_estimate_s",
                                                "K_t", "K_s", "K_b", "runs", "wall_s", "guard_message"], csv)
-    md = C.md_table(["scaled", "x", "largest stable dt [s]", "smallest unstable dt [s]", "estimate [s]",
-                     "stable / estimate", "K_t / K_s / K_b [dyne/cm^3]", "guard message at the unstable dt"],
+    md = C.md_table(["scaled", "x", "largest stable dt [s]", "smallest unstable dt [s]", "elastic estimate [s]",
+                     "stable / elastic", "min(elastic, CFL estimate) [s]", "stable / min",
+                     "K_t / K_s / K_b [dyne/cm^3]", "guard message at the unstable dt"],
                     rows, "{:.3g}")
     (C.RESULTS / "stability.md").write_text(md)
     plt = tables._plt()
@@ -180,7 +191,8 @@ def main():
         ax.loglog([r["scale"] for r in pts_w], [r["dt_stable"] for r in pts_w], "-o", color=f"C{i}",
                   label=f"{which}: largest stable dt")
         ax.loglog([r["scale"] for r in pts_w], [r["dt_estimate"] for r in pts_w], ":", color=f"C{i}",
-                  label=f"{which}: estimate")
+                  label=f"{which}: elastic estimate")
+    ax.axhline(dt_cfl(), color="gray", lw=0.8, ls="--", label="CFL estimate h/(sqrt2 pi a f/d)")
     ax.set_xlabel("stiffness scale"); ax.set_ylabel("dt [s]"); ax.legend(fontsize=7)
     ax.set_title(f"fast scene, f = 4 Hz: largest stable dt ({args.window:g} s window, max_retries = 0)")
     fig.tight_layout(); fig.savefig(C.RESULTS / "stability.png", dpi=110)
