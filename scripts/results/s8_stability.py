@@ -114,10 +114,12 @@ def bisect_task(which, scale, window):
             "guard_message": last_msg, "wall_s": sum(t[2] for t in tried)}
 
 
-def input_task(case, t_end, max_retries):
-    """The extreme inputs at the fast scene's dt (0.004 s)."""
+def input_task(case, t_end, max_retries, dt=None):
+    """The extreme inputs at the fast scene's dt (0.004 s) or at a given dt."""
     base = {"frequency": 4.0, "amplitude": 0.64, "duty": 0.5}
     params = {"scene": "fast", "max_retries": max_retries}
+    if dt:
+        params["dt"] = dt
     inputs = dict(base)
     if case == "f10":
         inputs["frequency"] = 10.0
@@ -138,6 +140,7 @@ def input_task(case, t_end, max_retries):
                           "wall_displacement", "target_displacement"], every=5)
     r["case"] = case
     r["max_retries"] = max_retries
+    r["dt"] = dt or 0.004
     return r
 
 
@@ -156,6 +159,9 @@ def main():
                 continue  # the unscaled case once
             pts[f"{which}_x{s}"] = dict(which=which, scale=s, window=args.window)
     pts_in = {f"input_{c}_retries{m}": dict(case=c, t_end=args.t_end, max_retries=m) for c in CASES for m in (0, 4)}
+    # the same near the unscaled limit (0.0119 s): which inputs fail, what the guard says, do retries rescue
+    pts_in.update({f"input_{c}_retries{m}_dt0.01": dict(case=c, t_end=args.t_end, max_retries=m, dt=0.01)
+                   for c in CASES for m in (0, 4)})
     if args.report_only:
         res = C.load_points(STUDY)
     else:
@@ -203,12 +209,13 @@ def main():
             continue
         s = r["series"]
         msgs = r.get("messages", [])
-        rows.append([r["case"], r["max_retries"], "yes" if r["finished"] else "no",
+        rows.append([r["case"], f"{r.get('dt', 0.004):g}", r["max_retries"], "yes" if r["finished"] else "no",
                      r["t_reached"], max(s.get("cfl", [float("nan")])) if s.get("cfl") else float("nan"),
                      max(s.get("retries", [0])) if s.get("retries") else 0,
                      r["final"].get("mean_net_flow", float("nan")),
-                     (msgs[-1][2][:220] if msgs else "")])
-    md2 = C.md_table(["case", "max_retries", "finished", "t reached [s]", "largest CFL (sampled)",
+                     (msgs[-1][2][:300] if msgs else "")])
+    rows.sort(key=lambda x: (x[1], x[0], x[2]))
+    md2 = C.md_table(["case", "dt [s]", "max_retries", "finished", "t reached [s]", "largest CFL (sampled)",
                       "retries (cumulative)", "f_ave z=20", "last warning/error of the FMU log"], rows, "{:.3g}")
     (C.RESULTS / "stability_inputs.md").write_text(md2)
     print(md)
