@@ -100,8 +100,9 @@ def snapshots(t_snaps):
         # VTK of the last snapshot
         out = vtkdir / case
         if not (out / "wall.vtk").exists():
-            r = subprocess.run(["cargo", "run", "--release", "--quiet", "--example", "vtk_export", "--", sc,
-                                str(prev), str(out)], cwd=C.ROOT, capture_output=True, text=True)
+            exe = C.ROOT / "target" / "release" / "examples" / "vtk_export"
+            cmd = [str(exe)] if exe.exists() else ["cargo", "run", "--release", "--quiet", "--example", "vtk_export", "--"]
+            r = subprocess.run(cmd + [sc, str(prev), str(out)], cwd=C.ROOT, capture_output=True, text=True)
             print(r.stdout.strip(), r.stderr.strip()[-500:])
 
 
