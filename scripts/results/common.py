@@ -191,6 +191,7 @@ def run_point(params: dict, t_end: float, comm_step: float = 0.05, inputs=None,
     finished = False
     error = None
     integ = {k: 0.0 for k in INTEGRATE}
+    retries_total = 0
     wall0 = time.perf_counter()
     try:
         try:
@@ -224,6 +225,7 @@ def run_point(params: dict, t_end: float, comm_step: float = 0.05, inputs=None,
                 out["failed_status"] = e.status
                 raise
             o = pump.outputs()
+            retries_total += int(o.get("retries", 0))
             for k in INTEGRATE:
                 if k in o:
                     integ[k] += h * o[k]
@@ -246,6 +248,7 @@ def run_point(params: dict, t_end: float, comm_step: float = 0.05, inputs=None,
         out["final"] = {k: v[-1] for k, v in series.items() if v}
         out["means"] = {k: integ[k] / out["t_reached"] for k in INTEGRATE} if out["t_reached"] > 0 else {}
         out["messages"] = [m for m in pump.messages if m[0] >= 1][-10:]
+        out["retries_total"] = retries_total
         if error:
             out["error"] = error
         pump.free()

@@ -211,12 +211,12 @@ def main():
         msgs = r.get("messages", [])
         rows.append([r["case"], f"{r.get('dt', 0.004):g}", r["max_retries"], "yes" if r["finished"] else "no",
                      r["t_reached"], max(s.get("cfl", [float("nan")])) if s.get("cfl") else float("nan"),
-                     max(s.get("retries", [0])) if s.get("retries") else 0,
+                     r.get("retries_total", 0 if not msgs else "n/a"),
                      r["final"].get("mean_net_flow", float("nan")),
                      (msgs[-1][2][:300] if msgs else "")])
     rows.sort(key=lambda x: (x[1], x[0], x[2]))
     md2 = C.md_table(["case", "dt [s]", "max_retries", "finished", "t reached [s]", "largest CFL (sampled)",
-                      "retries (cumulative)", "f_ave z=20", "last warning/error of the FMU log"], rows, "{:.3g}")
+                      "retries (all steps)", "f_ave z=20", "last warning/error of the FMU log"], rows, "{:.3g}")
     (C.RESULTS / "stability_inputs.md").write_text(md2)
     print(md)
     print(md2)

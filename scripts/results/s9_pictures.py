@@ -99,7 +99,7 @@ def snapshots(t_snaps):
         fig.tight_layout(); fig.savefig(C.RESULTS / f"snapshots_{case}.png", dpi=100); plt.close(fig)
         # VTK of the last snapshot
         out = vtkdir / case
-        if not (out / "wall.vtk").exists():
+        if case in ("f4", "f2.45") and not (out / "wall.vtk").exists():  # two cases: 1.1 MB each
             exe = C.ROOT / "target" / "release" / "examples" / "vtk_export"
             cmd = [str(exe)] if exe.exists() else ["cargo", "run", "--release", "--quiet", "--example", "vtk_export", "--"]
             r = subprocess.run(cmd + [sc, str(prev), str(out)], cwd=C.ROOT, capture_output=True, text=True)
