@@ -7,4 +7,5 @@ cd "$(dirname "$0")/../.."
 bash scripts/setup_venv.sh
 .venv/bin/python -m pip install --quiet -r scripts/results/requirements.txt
 [ -f build/TubePump.fmu ] || bash scripts/build_fmu.sh
-[ -x target/release/tubepump ] || cargo build --release --bins --examples
+[ -x target/release/tubepump ] || cargo build --release --bins
+[ -x target/release/examples/vtk_export ] || cargo build --release --example vtk_export
