@@ -632,3 +632,23 @@ def compact_dir(study, limit=150_000):
                 _save(p, r)
             elif not r.get("compact"):
                 _save(p, compact(r))
+
+
+def compact_long(study):
+    """Shrinks the long runs' files for the repository (run when they are
+    stopped; a resumed run rebuilds its tail): the tail keeps TAIL_KEEP at
+    most TAIL_MAX points, the series' values are rounded to 7 digits (the
+    running integrals and t are kept exact)."""
+    for p in points_dir(study).glob("*.json"):
+        r = json.load(open(p))
+        tl = r.get("tail", {})
+        if tl.get("t"):
+            idx = list(range(len(tl["t"])))
+            if len(idx) > TAIL_MAX:
+                step = int(math.ceil(len(idx) / TAIL_MAX))
+                idx = idx[::-1][::step][::-1]
+            r["tail"] = {k: [v[i] if k == "t" else _round(v[i]) for i in idx]
+                         for k, v in tl.items() if k == "t" or k in TAIL_KEEP}
+        r["series"] = {k: (v if (k == "t" or k.startswith("int_")) else [_round(x) for x in v])
+                       for k, v in r.get("series", {}).items()}
+        _save(p, r)
