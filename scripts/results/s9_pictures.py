@@ -32,11 +32,18 @@ def fig8(study, label, tail_key="tail"):
     any_ = False
     for n, f in enumerate(order):
         a = ax[n // 2][n % 2]
-        cand = [r for k, r in res.items() if abs(r.get("forcing", {}).get("frequency", -1) - f) < 1e-9
-                and "momentum" not in k and r.get("series", {}).get("t")]
+        def full_tail(r):
+            tl = r.get("tail", {}).get("t", [])
+            return len(tl) > 1 and (tl[-1] - tl[0]) * f >= 4.5
+
+        cand = [(k, r) for k, r in res.items() if abs(r.get("forcing", {}).get("frequency", -1) - f) < 1e-9
+                and r.get("series", {}).get("t")]
         if not cand:
             continue
-        r = cand[0]
+        # the paper's advection when its tail holds the last 5 cycles; else the other
+        # form (a run stopped part way into a longer round has a short tail)
+        cand.sort(key=lambda kr: (not full_tail(kr[1]), "momentum" in kr[0]))
+        k, r = cand[0]
         if tail_key == "tail" and r.get("tail", {}).get("t"):
             t, q = r["tail"]["t"], r["tail"]["flux_5"]
         else:
@@ -48,8 +55,9 @@ def fig8(study, label, tail_key="tail"):
         a.axhline(0, color="gray", lw=0.5)
         mean = sum(q) / len(q)
         a.axhline(mean, color="C3", lw=0.8, ls="--")
-        a.set_title(f"f = {f:g} Hz: mean over these 5 cycles {mean:.3g} cm^3/s (paper f_ave {TABLE3[f]:g})",
-                    fontsize=8)
+        adv = " (momentum-conserving)" if "momentum" in k else ""
+        a.set_title(f"f = {f:g} Hz{adv}: mean over these 5 cycles {mean:.3g} cm^3/s (paper f_ave {TABLE3[f]:g})",
+                    fontsize=7)
         a.set_xlabel("t [s]", fontsize=8); a.set_ylabel("Q at z = 20 [cm^3/s]", fontsize=8)
         any_ = True
     fig.suptitle(f"Flow patterns (paper Fig. 8), last 5 cycles: {label}", fontsize=10)
@@ -111,7 +119,7 @@ def main():
     ap.add_argument("--t-snap", default="0,5,10")
     ap.add_argument("--no-snapshots", action="store_true")
     args = ap.parse_args()
-    fig8("table3_paper", "paper scene (32x32x256), upwind advection, as far as the runs got")
+    fig8("table3_paper", "paper scene (32x32x256), to 5 s, upwind advection unless marked")
     fig8("frequency_fast", "fast scene (16x16x128), 20 s")
     if not args.no_snapshots:
         snapshots([float(x) for x in args.t_snap.split(",")])
