@@ -202,7 +202,7 @@ pub struct Scene {
     /// The guard stops a run whose CFL number reaches this.
     #[serde(default = "default_cfl_limit")]
     pub cfl_limit: f64,
-    /// Worker threads; 0 = automatic (all cores, but one below 2^17 nodes).
+    /// Worker threads; 0 = automatic (all cores, but one for 3-D grids below 2^17 nodes).
     #[serde(default)]
     pub threads: usize,
 }

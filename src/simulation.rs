@@ -10,7 +10,7 @@ use crate::scene::{StructureKind, Scene};
 use crate::structure::{circle, tube, Structure, TubeGeometry};
 use crate::{Diagnostics, Error, State};
 
-/// With `threads = 0`, grids with fewer nodes than this run on one thread.
+/// With `threads = 0`, 3-D grids with fewer nodes than this run on one thread.
 pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
 
 /// Format version of [`State`].
@@ -103,10 +103,11 @@ impl Simulation {
         };
         let marks = CycleMarks { last_t: 0.0, last_flux_integral: vec![0.0; nstations], last_work: 0.0, cycle_index: 0 };
         let threads = match scene.threads {
-            // automatic: a grid this small gains nothing from a second thread
-            // (fast, 32k nodes: 1.64 ms/step on one, 1.59 on two), so it
-            // leaves the other core free
-            0 if grid.len() < AUTO_THREADS_MIN_NODES => 1,
+            // automatic: a small 3-D grid gains nothing from a second thread
+            // (fast, 32k nodes: 2.23 ms/step on one, 2.39 on two), so it leaves
+            // the other core free; the 2-D circle's long x/y transforms do gain
+            // (3.05 -> 1.68 ms), so a 2-D grid takes all cores
+            0 if grid.len() < AUTO_THREADS_MIN_NODES && grid.nz > 1 => 1,
             0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
             n => n,
         };
