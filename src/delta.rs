@@ -78,17 +78,6 @@ pub fn compute_stencils_parallel(grid: &Grid, points: &[[f64; 3]], stencils: &mu
     });
 }
 
-/// Spreads point forces onto the grid, adding to `f`:
-/// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the order of `points`.
-pub fn spread_force(grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
-    let [fx, fy, fz] = f;
-    let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
-    for k in 0..stencils.len() {
-        // SAFETY: one caller, no concurrent access
-        unsafe { spread_one(grid, &stencils[k], &force[k], weight[k], &out) };
-    }
-}
-
 /// Adds one point's force to the 64 nodes of its stencil.
 ///
 /// # Safety
@@ -159,7 +148,9 @@ impl Spreader {
         }
     }
 
-    /// As [`spread_force`], in the block order (the same for any thread count).
+    /// Spreads point forces onto the grid, adding to `f`:
+    /// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the block order
+    /// (the same for any thread count).
     pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
         let first = |s: &Stencil| (if self.axis == 2 { s.iz[0] } else { s.ix[0] }) as usize / BLOCK;
         // counting sort of the points by block (stable: point order within a block)
@@ -291,7 +282,8 @@ mod tests {
         let mut st = Vec::new();
         compute_stencils(&grid, &points, &mut st);
         let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
-        spread_force(&grid, &st, &force, &weight, &mut f);
+        // the spreader the step uses (8x8x16: four blocks of z planes)
+        Spreader::new(&grid, points.len(), 1).spread(&grid, &st, &force, &weight, &mut f);
         let mut uk = vec![[0.0; 3]; 50];
         interpolate_velocity(&grid, &st, &u, &mut uk);
         let lhs: f64 = (0..3).map(|c| f[c].iter().zip(&u[c]).map(|(a, b)| a * b).sum::<f64>()).sum::<f64>() * grid.cell_volume();
