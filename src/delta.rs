@@ -78,41 +78,51 @@ pub fn compute_stencils_parallel(grid: &Grid, points: &[[f64; 3]], stencils: &mu
     });
 }
 
-/// Adds one point's force to the 64 nodes of its stencil.
+avx2_dispatch! {
+/// Adds the forces of the points `order` lists to the 64 nodes of each one's
+/// stencil. The four z nodes of a stencil row are contiguous unless the stencil
+/// wraps; there each component's four sums are loaded, updated and stored as
+/// one short vector (4 lanes with AVX2), the sum of each node in the same order
+/// as the scalar form, so the rounding is the same.
 ///
 /// # Safety
 /// No other thread may touch those nodes meanwhile.
-#[inline]
-unsafe fn spread_one(grid: &Grid, s: &Stencil, fk: &[f64; 3], wk: f64, f: &[Shared<f64>; 3]) {
+unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<f64>; 3]) {
     let (ny, nz) = (grid.ny, grid.nz);
-    let scale = wk / grid.cell_volume();
-    let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
-    // the four z nodes are contiguous unless the stencil wraps
-    let z0 = s.iz[0] as usize;
-    let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
-    for a in 0..4 {
-        for b in 0..4 {
-            let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
-            let wab = s.wx[a] * s.wy[b];
-            if contiguous {
-                let (rx, ry, rz) = (f[0].slice(row + z0..row + z0 + 4), f[1].slice(row + z0..row + z0 + 4), f[2].slice(row + z0..row + z0 + 4));
-                for c in 0..4 {
-                    let w = wab * s.wz[c];
-                    rx[c] += g[0] * w;
-                    ry[c] += g[1] * w;
-                    rz[c] += g[2] * w;
-                }
-            } else {
-                for c in 0..4 {
-                    let n = row + s.iz[c] as usize;
-                    let w = wab * s.wz[c];
-                    f[0].slice(n..n + 1)[0] += g[0] * w;
-                    f[1].slice(n..n + 1)[0] += g[1] * w;
-                    f[2].slice(n..n + 1)[0] += g[2] * w;
+    let cell = grid.cell_volume();
+    for &k in order {
+        let k = k as usize;
+        let (s, fk) = (&stencils[k], &force[k]);
+        let scale = weight[k] / cell;
+        let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
+        let z0 = s.iz[0] as usize;
+        let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
+        for a in 0..4 {
+            for b in 0..4 {
+                let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+                let wab = s.wx[a] * s.wy[b];
+                let w = [wab * s.wz[0], wab * s.wz[1], wab * s.wz[2], wab * s.wz[3]];
+                if contiguous {
+                    for (c, gc) in g.iter().enumerate() {
+                        let r = f[c].slice(row + z0..row + z0 + 4);
+                        let mut t = [r[0], r[1], r[2], r[3]];
+                        for q in 0..4 {
+                            t[q] += gc * w[q];
+                        }
+                        r.copy_from_slice(&t);
+                    }
+                } else {
+                    for (q, wq) in w.iter().enumerate() {
+                        let n = row + s.iz[q] as usize;
+                        for (c, gc) in g.iter().enumerate() {
+                            f[c].slice(n..n + 1)[0] += gc * wq;
+                        }
+                    }
                 }
             }
         }
     }
+}
 }
 
 /// Spreading in parallel without races or per-thread grids: points are sorted
@@ -172,11 +182,9 @@ impl Spreader {
         let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
         let (start, order) = (&self.start, &self.order);
         let block = |b: usize| {
-            for &k in &order[start[b] as usize..start[b + 1] as usize] {
-                let k = k as usize;
-                // SAFETY: blocks of one colour touch disjoint nodes
-                unsafe { spread_one(grid, &stencils[k], &force[k], weight[k], &out) };
-            }
+            let points = &order[start[b] as usize..start[b + 1] as usize];
+            // SAFETY: blocks of one colour touch disjoint nodes
+            unsafe { spread_points(grid, points, stencils, force, weight, &out) };
         };
         // even blocks 0, 2, ..., then odd ones, then a leftover last block
         // when the count is odd (it would touch block 0 across the wrap)

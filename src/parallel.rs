@@ -78,5 +78,21 @@ macro_rules! avx2_dispatch {
             $body
         }
     };
+    // the same for an unsafe fn (its caller keeps the contract of the doc)
+    ($(#[$m:meta])* $vis:vis unsafe fn $name:ident($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$m])*
+        #[inline]
+        $vis unsafe fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2($($arg: $ty),*) $(-> $ret)? $body
+                // SAFETY: the feature was detected at run time; the caller keeps
+                // the function's own contract
+                return unsafe { avx2($($arg),*) };
+            }
+            $body
+        }
+    };
 }
 pub(crate) use avx2_dispatch;
