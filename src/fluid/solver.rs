@@ -245,11 +245,19 @@ impl FluidSolver {
                 let total: f64 = self.line_sums.iter().map(|s| s[c]).sum();
                 self.spec[c][0] += Complex64::new(rho * total, 0.0);
             }
-            self.transform_xy(c, true);
         }
-        self.project_and_divide(dt);
-        for c in 0..3 {
-            self.transform_xy(c, false);
+        let division = Division { rho_dt, mu: self.mu, norm: 1.0 / grid.len() as f64 };
+        if self.nzc > 1 {
+            self.plane_pass(Some(division), true);
+        } else {
+            // 2-D: a single kz plane, so the passes split its lines instead
+            for c in 0..3 {
+                self.transform_xy(c, true);
+            }
+            self.project_and_divide(division);
+            for c in 0..3 {
+                self.transform_xy(c, false);
+            }
         }
         FieldStats { advection_force_z, ..self.inverse_all(u, true) }
     }
@@ -347,13 +355,44 @@ impl FluidSolver {
         total
     }
 
-    /// The mode-by-mode projection and Helmholtz division, layout (kz, j, i);
-    /// the inverse transform's 1/N is folded into the division.
-    fn project_and_divide(&mut self, dt: f64) {
+    /// The y and x transforms, plane by kz plane, of all three spectra, with
+    /// (`division`) the projection and Helmholtz division between them and
+    /// (`inverse`) the inverse transforms after: the three planes (48 KiB on
+    /// the paper grid) stay in cache from the forward y transform to the
+    /// inverse one, so the spectra cross memory once between the z transforms
+    /// instead of five times. Leaves (kz, i, j) when `inverse`, else (kz, j, i).
+    fn plane_pass(&mut self, division: Option<Division>, inverse: bool) {
         let (nx, ny, nzc) = (self.grid.nx, self.grid.ny, self.nzc);
-        let rho_dt = self.rho / dt;
-        let mu = self.mu;
-        let norm = 1.0 / self.grid.len() as f64;
+        let nparts = self.parts.len();
+        let plane_len = nx * ny;
+        let s = &self.symbols;
+        let sp = [Shared::new(&mut self.spec[0]), Shared::new(&mut self.spec[1]), Shared::new(&mut self.spec[2])];
+        let (fy, fx, iy, ix) = (&self.fft_y, &self.fft_x, &self.ifft_y, &self.ifft_x);
+        each_part(&mut self.parts, |t, p| {
+            for k in range(nzc, nparts, t) {
+                let at = k * plane_len..(k + 1) * plane_len;
+                // SAFETY: kz planes are split between the parts
+                let mut planes = unsafe { [sp[0].slice(at.clone()), sp[1].slice(at.clone()), sp[2].slice(at)] };
+                for plane in planes.iter_mut() {
+                    xy_forward(fy, fx, plane, &mut p.plane, &mut p.fft_scratch, nx, ny);
+                }
+                if let Some(d) = division {
+                    let [sx, sy, sz] = planes;
+                    project_plane(s, nx, ny, k, d, sx, sy, sz);
+                    planes = [sx, sy, sz];
+                }
+                if inverse {
+                    for plane in planes.iter_mut() {
+                        xy_inverse(iy, ix, plane, &mut p.plane, &mut p.fft_scratch, nx, ny);
+                    }
+                }
+            }
+        });
+    }
+
+    /// The projection and Helmholtz division over whole kz planes, layout (kz, j, i).
+    fn project_and_divide(&mut self, division: Division) {
+        let (nx, ny, nzc) = (self.grid.nx, self.grid.ny, self.nzc);
         let nparts = self.parts.len();
         let s = &self.symbols;
         let sp = [Shared::new(&mut self.spec[0]), Shared::new(&mut self.spec[1]), Shared::new(&mut self.spec[2])];
@@ -362,30 +401,7 @@ impl FluidSolver {
                 let plane = k * nx * ny..(k + 1) * nx * ny;
                 // SAFETY: kz planes are split between the parts
                 let (sx, sy, sz) = unsafe { (sp[0].slice(plane.clone()), sp[1].slice(plane.clone()), sp[2].slice(plane)) };
-                // d_x = g_x w_y w_z, d_y = w_x g_y w_z, d_z = w_x w_y g_z: the
-                // (j, k) factors once per row, the x factors from contiguous slices
-                let (gx, wx, lx) = (&s.g[0][..nx], &s.w[0][..nx], &s.lambda[0][..nx]);
-                for j in 0..ny {
-                    let row = j * nx..(j + 1) * nx;
-                    let (ax, ay, az) = (s.w[1][j] * s.w[2][k], s.g[1][j] * s.w[2][k], s.w[1][j] * s.g[2][k]);
-                    let lyz = s.lambda[1][j] + s.lambda[2][k];
-                    let (rx, ry, rz) = (&mut sx[row.clone()], &mut sy[row.clone()], &mut sz[row]);
-                    for i in 0..nx {
-                        let d = [gx[i] * ax, wx[i] * ay, wx[i] * az];
-                        let inv = norm / (rho_dt + mu * (lx[i] + lyz));
-                        let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                        if dd == 0.0 {
-                            rx[i] *= inv;
-                            ry[i] *= inv;
-                            rz[i] *= inv;
-                        } else {
-                            let q = (rx[i] * d[0] + ry[i] * d[1] + rz[i] * d[2]) / dd;
-                            rx[i] = (rx[i] - q * d[0]) * inv;
-                            ry[i] = (ry[i] - q * d[1]) * inv;
-                            rz[i] = (rz[i] - q * d[2]) * inv;
-                        }
-                    }
-                }
+                project_plane(s, nx, ny, k, division, sx, sy, sz);
             }
         });
     }
@@ -450,8 +466,12 @@ impl FluidSolver {
             }
             [0.0; 3]
         });
-        for c in 0..3 {
-            self.transform_xy(c, true);
+        if self.nzc > 1 {
+            self.plane_pass(None, false);
+        } else {
+            for c in 0..3 {
+                self.transform_xy(c, true);
+            }
         }
     }
 
@@ -460,9 +480,20 @@ impl FluidSolver {
     /// buffers, for the bench's FFT floor.
     /// Leaves `u` untouched (the inverse lands in `sink`, one field long).
     pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3], sink: &mut [Vec<f64>; 3]) {
-        self.forward(u);
-        for c in 0..3 {
-            self.transform_xy(c, false);
+        if self.nzc > 1 {
+            let nz = self.grid.nz;
+            self.forward_fields(&|l, lines, _| {
+                for c in 0..3 {
+                    lines[c].copy_from_slice(&u[c][l * nz..(l + 1) * nz]);
+                }
+                [0.0; 3]
+            });
+            self.plane_pass(None, true);
+        } else {
+            self.forward(u);
+            for c in 0..3 {
+                self.transform_xy(c, false);
+            }
         }
         self.inverse_all(sink, false);
     }
@@ -491,6 +522,72 @@ impl FluidSolver {
         } else {
             div / size
         }
+    }
+}
+
+/// The constants of the Helmholtz division: 1/(rho/dt + mu lambda), times the
+/// inverse transform's 1/N (`norm`).
+#[derive(Clone, Copy)]
+struct Division {
+    rho_dt: f64,
+    mu: f64,
+    norm: f64,
+}
+
+/// Projection and Helmholtz division of kz plane k of the three spectra,
+/// layout (j, i): u_hat = (r_hat - d (d.r_hat)/|d|^2) / (rho/dt + mu lambda),
+/// with no projection where |d| = 0.
+#[allow(clippy::too_many_arguments)]
+fn project_plane(s: &Symbols, nx: usize, ny: usize, k: usize, dv: Division, sx: &mut [Complex64], sy: &mut [Complex64], sz: &mut [Complex64]) {
+    // d_x = g_x w_y w_z, d_y = w_x g_y w_z, d_z = w_x w_y g_z: the (j, k)
+    // factors once per row, the x factors from contiguous slices
+    let (gx, wx, lx) = (&s.g[0][..nx], &s.w[0][..nx], &s.lambda[0][..nx]);
+    for j in 0..ny {
+        let row = j * nx..(j + 1) * nx;
+        let (ax, ay, az) = (s.w[1][j] * s.w[2][k], s.g[1][j] * s.w[2][k], s.w[1][j] * s.g[2][k]);
+        let lyz = s.lambda[1][j] + s.lambda[2][k];
+        let (rx, ry, rz) = (&mut sx[row.clone()], &mut sy[row.clone()], &mut sz[row]);
+        for i in 0..nx {
+            let d = [gx[i] * ax, wx[i] * ay, wx[i] * az];
+            let inv = dv.norm / (dv.rho_dt + dv.mu * (lx[i] + lyz));
+            let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if dd == 0.0 {
+                rx[i] *= inv;
+                ry[i] *= inv;
+                rz[i] *= inv;
+            } else {
+                let q = (rx[i] * d[0] + ry[i] * d[1] + rz[i] * d[2]) / dd;
+                rx[i] = (rx[i] - q * d[0]) * inv;
+                ry[i] = (ry[i] - q * d[1]) * inv;
+                rz[i] = (rz[i] - q * d[2]) * inv;
+            }
+        }
+    }
+}
+
+/// y then x transforms of one kz plane: (i, j) in, (j, i) out (`tmp` one plane long).
+fn xy_forward(fy: &Arc<dyn Fft<f64>>, fx: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+    if ny > 1 {
+        fy.process_with_scratch(plane, scratch);
+    }
+    transpose(plane, tmp, nx, ny);
+    if nx > 1 {
+        fx.process_outofplace_with_scratch(tmp, plane, scratch);
+    } else {
+        plane.copy_from_slice(tmp);
+    }
+}
+
+/// The inverse of [`xy_forward`]: x then y inverse transforms, (j, i) in, (i, j) out.
+fn xy_inverse(iy: &Arc<dyn Fft<f64>>, ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+    if nx > 1 {
+        ix.process_outofplace_with_scratch(plane, tmp, scratch);
+    } else {
+        tmp.copy_from_slice(plane);
+    }
+    transpose(tmp, plane, ny, nx);
+    if ny > 1 {
+        iy.process_with_scratch(plane, scratch);
     }
 }
 
