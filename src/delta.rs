@@ -1,9 +1,11 @@
 //! The regularised 4-point delta function, its stencils, spreading and
 //! interpolation (METHOD.md section 2).
 
+use crate::fluid::force::{mark, ForceDensity};
 use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, Shared};
 use rayon::prelude::*;
+use std::sync::atomic::AtomicBool;
 
 /// Peskin's 4-point kernel phi(r), r in units of h.
 #[inline]
@@ -87,7 +89,7 @@ avx2_dispatch! {
 ///
 /// # Safety
 /// No other thread may touch those nodes meanwhile.
-unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<f64>; 3]) {
+unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<f64>; 3], marked: &[AtomicBool]) {
     let (ny, nz) = (grid.ny, grid.nz);
     let cell = grid.cell_volume();
     for &k in order {
@@ -99,7 +101,9 @@ unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force:
         let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
         for a in 0..4 {
             for b in 0..4 {
-                let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
+                let line = s.ix[a] as usize * ny + s.iy[b] as usize;
+                mark(marked, line);
+                let row = line * nz;
                 let wab = s.wx[a] * s.wy[b];
                 let w = [wab * s.wz[0], wab * s.wz[1], wab * s.wz[2], wab * s.wz[3]];
                 if contiguous {
@@ -161,7 +165,7 @@ impl Spreader {
     /// Spreads point forces onto the grid, adding to `f`:
     /// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the block order
     /// (the same for any thread count).
-    pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut [Vec<f64>; 3]) {
+    pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut ForceDensity) {
         let first = |s: &Stencil| (if self.axis == 2 { s.iz[0] } else { s.ix[0] }) as usize / BLOCK;
         // counting sort of the points by block (stable: point order within a block)
         self.fill.iter_mut().for_each(|c| *c = 0);
@@ -178,13 +182,12 @@ impl Spreader {
             self.order[self.fill[b] as usize] = k as u32;
             self.fill[b] += 1;
         }
-        let [fx, fy, fz] = f;
-        let out = [Shared::new(fx), Shared::new(fy), Shared::new(fz)];
+        let (out, marked) = f.shared();
         let (start, order) = (&self.start, &self.order);
         let block = |b: usize| {
             let points = &order[start[b] as usize..start[b + 1] as usize];
             // SAFETY: blocks of one colour touch disjoint nodes
-            unsafe { spread_points(grid, points, stencils, force, weight, &out) };
+            unsafe { spread_points(grid, points, stencils, force, weight, &out, marked) };
         };
         // even blocks 0, 2, ..., then odd ones, then a leftover last block
         // when the count is odd (it would touch block 0 across the wrap)
@@ -289,9 +292,15 @@ mod tests {
         let u: [Vec<f64>; 3] = std::array::from_fn(|_| (0..n).map(|_| rnd() - 0.5).collect());
         let mut st = Vec::new();
         compute_stencils(&grid, &points, &mut st);
-        let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
+        let mut density = ForceDensity::new(&grid);
         // the spreader the step uses (8x8x16: four blocks of z planes)
-        Spreader::new(&grid, points.len(), 1).spread(&grid, &st, &force, &weight, &mut f);
+        Spreader::new(&grid, points.len(), 1).spread(&grid, &st, &force, &weight, &mut density);
+        let f = density.components();
+        // every line holding force is marked (the step reads only those)
+        for l in 0..grid.nx * grid.ny {
+            let holds = (0..3).any(|c| f[c][l * grid.nz..(l + 1) * grid.nz].iter().any(|v| *v != 0.0));
+            assert!(!holds || density.is_marked(l), "line {l} holds force but is not marked");
+        }
         let mut uk = vec![[0.0; 3]; 50];
         interpolate_velocity(&grid, &st, &u, &mut uk);
         let lhs: f64 = (0..3).map(|c| f[c].iter().zip(&u[c]).map(|(a, b)| a * b).sum::<f64>()).sum::<f64>() * grid.cell_volume();

@@ -4,6 +4,7 @@
 use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
 use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing, Stations};
 use crate::fluid::solver::{FieldStats, FluidSolver};
+use crate::fluid::ForceDensity;
 use crate::grid::Grid;
 use crate::pumping::Pumping;
 use crate::scene::{StructureKind, Scene};
@@ -23,7 +24,7 @@ pub struct Simulation {
     /// velocity on the nodes, cm/s
     u: [Vec<f64>; 3],
     /// spread force, dyne/cm^3 (scratch)
-    f: [Vec<f64>; 3],
+    f: ForceDensity,
     structure: Structure,
     tube: Option<TubeGeometry>,
     pumping: Option<Pumping>,
@@ -135,7 +136,7 @@ impl Simulation {
             grid,
             solver,
             u: std::array::from_fn(|_| vec![0.0; n]),
-            f: std::array::from_fn(|_| vec![0.0; n]),
+            f: ForceDensity::new(&grid),
             force: vec![[0.0; 3]; np],
             stencils: Vec::with_capacity(np),
             velocity_at_points: vec![[0.0; 3]; np],

@@ -1,7 +1,9 @@
 //! The periodic fluid solver (METHOD.md section 3, paper eqs. 2.27-2.28).
 pub mod advection;
+pub mod force;
 pub mod solver;
 pub mod symbols;
 
+pub use force::ForceDensity;
 pub use solver::FluidSolver;
 pub use symbols::Symbols;

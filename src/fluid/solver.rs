@@ -17,6 +17,7 @@
 //! Every plan and buffer is made in `new`; `step` allocates nothing.
 
 use super::advection::{advect_line, Neighbours};
+use super::force::{take, ForceDensity};
 use super::symbols::Symbols;
 use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, each_part, range, Shared};
@@ -98,14 +99,37 @@ fn line_stats(a: &[f64], b: &[f64], w: &[f64]) -> LineStats {
 }
 
 avx2_dispatch! {
-/// r = rho u/dt - rho A + f along a z line; f is consumed (zeroed).
-fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], f: &mut [f64], r: &mut [f64]) {
+/// r = rho u/dt - rho A + f along a z line; f (when the line holds any) is
+/// consumed (zeroed). Returns the sum of A along the line when `want_sum`
+/// (four partial sums in a fixed order, so the loop vectorises).
+fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], f: Option<&mut [f64]>, r: &mut [f64], want_sum: bool) -> f64 {
     let n = r.len();
-    let (u, a, f) = (&u[..n], &a[..n], &mut f[..n]);
-    for k in 0..n {
-        r[k] = rho_dt * u[k] - rho * a[k] + f[k];
-        f[k] = 0.0;
+    let (u, a) = (&u[..n], &a[..n]);
+    match f {
+        Some(f) => {
+            let f = &mut f[..n];
+            for k in 0..n {
+                r[k] = rho_dt * u[k] - rho * a[k] + f[k];
+                f[k] = 0.0;
+            }
+        }
+        None => {
+            for k in 0..n {
+                r[k] = rho_dt * u[k] - rho * a[k];
+            }
+        }
     }
+    if !want_sum {
+        return 0.0;
+    }
+    let mut acc = [0.0f64; 4];
+    let body = n - n % 4;
+    for a4 in a[..body].chunks_exact(4) {
+        for q in 0..4 {
+            acc[q] += a4[q];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + a[body..].iter().sum::<f64>()
 }
 }
 
@@ -194,40 +218,42 @@ impl FluidSolver {
     }
 
     /// Advances u^n to u^{n+1} in place, with the spread force f^n (dyne/cm^3),
-    /// which it consumes: `f` is left zero, ready for the next spreading.
-    pub fn step(&mut self, u: &mut [Vec<f64>; 3], f: &mut [Vec<f64>; 3], dt: f64) -> FieldStats {
+    /// which it consumes: `force` is left zero and unmarked, ready for the next
+    /// spreading. Only its marked lines are read.
+    pub fn step(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64) -> FieldStats {
         let grid = self.grid;
         let nz = grid.nz;
         let rho = self.rho;
         let rho_dt = rho / dt;
         let advect = self.advection != Advection::Off;
         let momentum_conserving = self.advection == Advection::UpwindMomentumConserving;
-        let fs = [Shared::new(&mut f[0]), Shared::new(&mut f[1]), Shared::new(&mut f[2])];
+        let (fs, marked) = force.shared();
         let uu: &[Vec<f64>; 3] = u;
         // r = rho u/dt - rho A(u) + f, one z line (three components) at a time
         self.forward_fields(&|l, lines, scratch| {
             let at = l * nz;
+            let has_force = take(marked, l);
             if advect {
                 advect_line(&grid, Neighbours::of(&grid, l / grid.ny, l % grid.ny), uu, scratch);
             }
             let mut sums = [0.0; 3];
             for c in 0..3 {
                 // SAFETY: each z line belongs to exactly one part
-                let fl = unsafe { fs[c].slice(at..at + nz) };
+                let fl = if has_force { Some(unsafe { fs[c].slice(at..at + nz) }) } else { None };
                 let ul = &uu[c][at..at + nz];
                 let line = &mut lines[c][..nz];
                 if advect {
-                    let a = &scratch[c][..nz];
-                    rhs_line(rho_dt, rho, ul, a, fl, line);
-                    // a separate loop: the ordered sum would keep the one above scalar
                     // (z always: the momentum the term adds is a diagnostic)
-                    if momentum_conserving || c == 2 {
-                        sums[c] = a.iter().sum();
-                    }
+                    sums[c] = rhs_line(rho_dt, rho, ul, &scratch[c][..nz], fl, line, momentum_conserving || c == 2);
                 } else {
-                    for k in 0..nz {
-                        line[k] = rho_dt * ul[k] + fl[k];
-                        fl[k] = 0.0;
+                    match fl {
+                        Some(fl) => {
+                            for k in 0..nz {
+                                line[k] = rho_dt * ul[k] + fl[k];
+                                fl[k] = 0.0;
+                            }
+                        }
+                        None => line.iter_mut().zip(ul).for_each(|(r, v)| *r = rho_dt * v),
                     }
                 }
             }
@@ -651,9 +677,10 @@ mod tests {
                     u[2].iter_mut().for_each(|v| *v = 0.0);
                 }
                 let before = solver.relative_divergence(&u);
-                let mut f = random_field(&grid, 11);
+                let mut f = ForceDensity::from_fields(&grid, random_field(&grid, 11));
                 solver.step(&mut u, &mut f, 0.001);
-                assert!(f.iter().flatten().all(|v| *v == 0.0), "the step consumes the force");
+                assert!(f.components().iter().flatten().all(|v| *v == 0.0), "the step consumes the force");
+                assert!(!f.any_marked(), "and clears the marks");
                 let after = solver.relative_divergence(&u);
                 assert!(before > 1e-3, "{scheme:?}: random field should diverge ({before})");
                 assert!(after < 1e-13, "{scheme:?} nz={nz}: divergence {after} after projection");
@@ -679,7 +706,7 @@ mod tests {
                 }
             }
             let mut v = u.clone();
-            let mut f = random_field(&grid, 5);
+            let mut f = ForceDensity::from_fields(&grid, random_field(&grid, 5));
             pool.install(|| solver.step(&mut v, &mut f, 0.01));
             results.push(v);
         }
@@ -706,7 +733,7 @@ mod tests {
             }
         }
         let u0 = u[0].clone();
-        let mut f: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; grid.len()]);
+        let mut f = ForceDensity::new(&grid);
         let steps = 100;
         for _ in 0..steps {
             solver.step(&mut u, &mut f, dt);
