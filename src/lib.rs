@@ -14,6 +14,7 @@ pub mod fmi;
 pub mod grid;
 pub mod model;
 pub mod parallel;
+pub mod phases;
 pub mod pumping;
 pub mod report;
 pub mod scene;

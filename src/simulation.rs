@@ -6,6 +6,7 @@ use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing,
 use crate::fluid::solver::{FieldStats, FluidSolver};
 use crate::fluid::ForceDensity;
 use crate::grid::Grid;
+use crate::phases::{Laps, PhaseTimes};
 use crate::pumping::Pumping;
 use crate::scene::{StructureKind, Scene};
 use crate::structure::{circle, tube, Structure, TubeGeometry};
@@ -51,6 +52,8 @@ pub struct Simulation {
     spreader: Spreader,
     /// where the bench's transforms land (made on first use)
     transform_sink: Option<[Vec<f64>; 3]>,
+    /// wall time per phase of the step, summed (the bench's breakdown)
+    phase_times: PhaseTimes,
 }
 
 impl Simulation {
@@ -129,6 +132,7 @@ impl Simulation {
             threads,
             spreader,
             transform_sink: None,
+            phase_times: PhaseTimes::default(),
             frequency: scene.frequency,
             amplitude: scene.amplitude,
             duty: scene.duty,
@@ -200,6 +204,7 @@ impl Simulation {
     }
 
     fn advance_one(&mut self, dt: f64) -> Result<(), Error> {
+        let mut laps = Laps::start();
         // (1) targets Z^n from the phase at t_n
         if let (Some(p), Some(t)) = (&self.pumping, &mut self.structure.tethers) {
             p.update_targets(self.phase, self.amplitude, self.duty, t);
@@ -216,10 +221,13 @@ impl Simulation {
             structure.compute_forces(&structure.points, force);
             compute_stencils_parallel(grid, &structure.points, stencils, 1);
         }
+        laps.lap(&mut self.phase_times, 0);
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
+        laps.lap(&mut self.phase_times, 1);
         // (4) fluid step to u^{n+1}
-        let stats = self.solver.step(&mut self.u, &mut self.f, dt);
+        let stats = self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.phase_times);
+        laps = Laps::start();
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
         interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
         let power = self.pump_power();
@@ -238,6 +246,7 @@ impl Simulation {
                 }
             }
         }
+        laps.lap(&mut self.phase_times, 5);
         // (6) phase and time, then the diagnostics from u^{n+1}
         self.phase += self.frequency * dt;
         self.diag.t += dt;
@@ -245,8 +254,20 @@ impl Simulation {
         self.diag.dt = dt;
         self.diag.pump_power = power;
         self.diag.work += dt * power;
-        self.measure(dt, stats)?;
-        Ok(())
+        let measured = self.measure(dt, stats);
+        laps.lap(&mut self.phase_times, 6);
+        self.phase_times.steps += 1;
+        measured
+    }
+
+    /// Wall time per phase of the steps taken so far (summed; see [`PHASES`](crate::phases::PHASES)).
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.phase_times
+    }
+
+    /// Starts the phase clock's sums again (the bench, after its warm-up).
+    pub fn reset_phase_times(&mut self) {
+        self.phase_times = PhaseTimes::default();
     }
 
     /// P^n = sum over pumping points of kappa_t (Z^n - X^n).U w, erg/s.

@@ -52,7 +52,11 @@ impl ForceDensity {
 /// Marks line `l` as holding force.
 #[inline(always)]
 pub(crate) fn mark(marked: &[AtomicBool], l: usize) {
-    marked[l].store(true, Ordering::Relaxed);
+    // a load first: the threads spreading other z blocks mark the same lines,
+    // and a store each time would bounce the cache line between the cores
+    if !marked[l].load(Ordering::Relaxed) {
+        marked[l].store(true, Ordering::Relaxed);
+    }
 }
 
 /// Whether line `l` holds force; clears the mark (the caller zeroes the line).

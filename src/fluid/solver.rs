@@ -21,6 +21,7 @@ use super::force::{take, ForceDensity};
 use super::symbols::Symbols;
 use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, each_part, range, Shared};
+use crate::phases::{Laps, PhaseTimes};
 use crate::scene::{Advection, Scheme};
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
@@ -221,6 +222,13 @@ impl FluidSolver {
     /// which it consumes: `force` is left zero and unmarked, ready for the next
     /// spreading. Only its marked lines are read.
     pub fn step(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64) -> FieldStats {
+        let mut clock = PhaseTimes::default();
+        self.step_timed(u, force, dt, &mut clock)
+    }
+
+    /// As [`FluidSolver::step`], charging its three parts to phases 2-4 of `times`.
+    pub fn step_timed(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64, times: &mut PhaseTimes) -> FieldStats {
+        let mut laps = Laps::start();
         let grid = self.grid;
         let nz = grid.nz;
         let rho = self.rho;
@@ -259,6 +267,7 @@ impl FluidSolver {
             }
             sums
         });
+        laps.lap(times, 2);
         // momentum per time the advection term adds to the fluid along z, dyne
         let advection_force_z = match self.advection {
             Advection::Upwind => -rho * self.line_sums.iter().map(|s| s[2]).sum::<f64>() * grid.cell_volume(),
@@ -285,7 +294,10 @@ impl FluidSolver {
                 self.transform_xy(c, false);
             }
         }
-        FieldStats { advection_force_z, ..self.inverse_all(u, true) }
+        laps.lap(times, 3);
+        let stats = FieldStats { advection_force_z, ..self.inverse_all(u, true) };
+        laps.lap(times, 4);
+        stats
     }
 
     /// z transforms of the three components, lines filled by
