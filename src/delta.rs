@@ -34,18 +34,33 @@ pub struct Stencil {
     pub wz: [f64; 4],
 }
 
-#[inline]
+avx2_dispatch! {
+/// The four nodes and weights of one direction. With r = X/h - floor(X/h) in
+/// [0, 1) the offsets are 1 + r, r, 1 - r, 2 - r, and both branches of phi
+/// share one radicand there, 1 + 4r - 4r^2 = q^2:
+///     phi(1 + r) = (3 - 2r - q)/8,  phi(r) = (3 - 2r + q)/8,
+///     phi(1 - r) = (1 + 2r + q)/8,  phi(2 - r) = (1 + 2r - q)/8,
+/// one square root instead of four (the algebra is exact; the rounding differs
+/// from `phi` at each offset by an ulp or so, and the four still sum to 1 to
+/// rounding: a test). One wrap (a division) instead of four.
 fn axis(x: f64, h: f64, n: usize) -> ([u32; 4], [f64; 4]) {
     let s = x / h;
-    let base = s.floor() as i64 - 1;
+    let fl = s.floor();
+    let r = s - fl;
+    let q = (1.0 + 4.0 * r - 4.0 * r * r).sqrt();
+    let w = [(3.0 - 2.0 * r - q) / 8.0, (3.0 - 2.0 * r + q) / 8.0, (1.0 + 2.0 * r + q) / 8.0, (1.0 + 2.0 * r - q) / 8.0];
+    let first = Grid::wrap(fl as i64 - 1, n);
     let mut idx = [0u32; 4];
-    let mut w = [0.0; 4];
-    for q in 0..4 {
-        let node = base + q as i64;
-        idx[q] = Grid::wrap(node, n) as u32;
-        w[q] = phi(s - node as f64);
+    for (q, i) in idx.iter_mut().enumerate() {
+        // (n < 4, e.g. the one node of a 2-D grid's z, wraps more than once)
+        let mut node = first + q;
+        while node >= n {
+            node -= n;
+        }
+        *i = node as u32;
     }
     (idx, w)
+}
 }
 
 impl Stencil {
@@ -275,6 +290,24 @@ mod tests {
         assert_eq!(phi(2.0), 0.0);
         assert!((phi(0.5) - (2.0 + 2f64.sqrt()) / 8.0).abs() < 1e-15);
         assert!((phi(1.5) - (2.0 - 2f64.sqrt()) / 8.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn stencil_weights_are_phi_at_the_offsets_and_wrap() {
+        let grid = Grid::new(4, 5, 1, 0.3);
+        for &x in &[0.0, 0.01, 0.299, 0.3, 0.45, 1.17, -0.2, -1.3, 7.99] {
+            let st = Stencil::at(&grid, &[x, x, x]);
+            let s = x / grid.h;
+            let base = s.floor() as i64 - 1;
+            for q in 0..4 {
+                let node = base + q as i64;
+                assert!((st.wx[q] - phi(s - node as f64)).abs() < 1e-15, "x={x} q={q}: {} vs {}", st.wx[q], phi(s - node as f64));
+                assert_eq!(st.ix[q] as usize, Grid::wrap(node, 4), "x={x} q={q}");
+                assert_eq!(st.iy[q] as usize, Grid::wrap(node, 5), "x={x} q={q}");
+                assert_eq!(st.iz[q], 0, "x={x} q={q}: one node in z");
+            }
+            assert!((st.wy.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        }
     }
 
     #[test]
