@@ -691,7 +691,7 @@ mod tests {
                 let before = solver.relative_divergence(&u);
                 let mut f = ForceDensity::from_fields(&grid, random_field(&grid, 11));
                 solver.step(&mut u, &mut f, 0.001);
-                assert!(f.components().iter().flatten().all(|v| *v == 0.0), "the step consumes the force");
+                assert!(f.components().into_iter().flatten().all(|v| *v == 0.0), "the step consumes the force");
                 assert!(!f.any_marked(), "and clears the marks");
                 let after = solver.relative_divergence(&u);
                 assert!(before > 1e-3, "{scheme:?}: random field should diverge ({before})");
