@@ -629,15 +629,29 @@ fn xy_inverse(iy: &Arc<dyn Fft<f64>>, ix: &Arc<dyn Fft<f64>>, plane: &mut [Compl
     }
 }
 
-/// out (cols x rows) = transpose of a (rows x cols), row-major. The planes are
-/// small (one kz plane, 16 KiB on the paper grid) and stay in L1, so no blocking.
+/// out (cols x rows) = transpose of a (rows x cols), row-major. A plane of
+/// up to 16 KiB (the paper grid's 32 x 32) stays in L1 and goes straight
+/// through; a larger one in blocks of 8 x 8 values: unblocked, a 64 x 64
+/// plane's columns are written 1 KiB apart, 64 lines that fall in 4 of L1's
+/// 64 sets, which hold 48 (measured: 64x64x512 -8%, paper +3% if blocked).
 #[inline]
 fn transpose(a: &[Complex64], out: &mut [Complex64], rows: usize, cols: usize) {
     assert!(a.len() == rows * cols && out.len() == rows * cols);
-    for (r, row) in a.chunks_exact(cols).enumerate() {
-        for (c, v) in row.iter().enumerate() {
-            // SAFETY: c < cols and r < rows, so c*rows + r < rows*cols = out.len()
-            unsafe { *out.get_unchecked_mut(c * rows + r) = *v };
+    let b = if rows * cols <= 1024 { rows.max(cols) } else { 8 };
+    transpose_blocked(a, out, rows, cols, b);
+}
+
+/// The transpose in blocks of `b` x `b` values (`b` >= rows and cols: unblocked).
+#[inline(always)]
+fn transpose_blocked(a: &[Complex64], out: &mut [Complex64], rows: usize, cols: usize, b: usize) {
+    for r0 in (0..rows).step_by(b) {
+        for c0 in (0..cols).step_by(b) {
+            for r in r0..(r0 + b).min(rows) {
+                for c in c0..(c0 + b).min(cols) {
+                    // SAFETY: r < rows and c < cols, so r*cols + c and c*rows + r < rows*cols
+                    unsafe { *out.get_unchecked_mut(c * rows + r) = *a.get_unchecked(r * cols + c) };
+                }
+            }
         }
     }
 }
