@@ -1,11 +1,10 @@
 //! The regularised 4-point delta function, its stencils, spreading and
 //! interpolation (METHOD.md section 2).
 
-use crate::fluid::force::{mark, ForceDensity};
+use crate::fluid::force::ForceDensity;
 use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, Shared};
 use rayon::prelude::*;
-use std::sync::atomic::AtomicBool;
 
 /// Peskin's 4-point kernel phi(r), r in units of h.
 #[inline]
@@ -104,7 +103,7 @@ avx2_dispatch! {
 ///
 /// # Safety
 /// No other thread may touch those nodes meanwhile.
-unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<f64>; 3], marked: &[AtomicBool]) {
+unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<f64>; 3]) {
     let (ny, nz) = (grid.ny, grid.nz);
     let cell = grid.cell_volume();
     for &k in order {
@@ -116,9 +115,7 @@ unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force:
         let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
         for a in 0..4 {
             for b in 0..4 {
-                let line = s.ix[a] as usize * ny + s.iy[b] as usize;
-                mark(marked, line);
-                let row = line * nz;
+                let row = (s.ix[a] as usize * ny + s.iy[b] as usize) * nz;
                 let wab = s.wx[a] * s.wy[b];
                 let w = [wab * s.wz[0], wab * s.wz[1], wab * s.wz[2], wab * s.wz[3]];
                 if contiguous {
@@ -183,9 +180,20 @@ impl Spreader {
     pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut ForceDensity) {
         let first = |s: &Stencil| (if self.axis == 2 { s.iz[0] } else { s.ix[0] }) as usize / BLOCK;
         // counting sort of the points by block (stable: point order within a block)
+        // and the z lines the points touch, marked here, once, in this
+        // sequential pass: marked from the spreading threads, the flags'
+        // cache lines went back and forth between the cores (two threads
+        // were slower than one)
         self.fill.iter_mut().for_each(|c| *c = 0);
+        let marks = f.marks_mut();
         for s in stencils {
             self.fill[first(s)] += 1;
+            for a in 0..4 {
+                let row = s.ix[a] as usize * grid.ny;
+                for b in 0..4 {
+                    *marks[row + s.iy[b] as usize].get_mut() = true;
+                }
+            }
         }
         self.start[0] = 0;
         for b in 0..self.nblocks {
@@ -197,12 +205,12 @@ impl Spreader {
             self.order[self.fill[b] as usize] = k as u32;
             self.fill[b] += 1;
         }
-        let (out, marked) = f.shared();
+        let out = f.shared().0;
         let (start, order) = (&self.start, &self.order);
         let block = |b: usize| {
             let points = &order[start[b] as usize..start[b + 1] as usize];
             // SAFETY: blocks of one colour touch disjoint nodes
-            unsafe { spread_points(grid, points, stencils, force, weight, &out, marked) };
+            unsafe { spread_points(grid, points, stencils, force, weight, &out) };
         };
         // even blocks 0, 2, ..., then odd ones, then a leftover last block
         // when the count is odd (it would touch block 0 across the wrap)

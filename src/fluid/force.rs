@@ -13,9 +13,9 @@ pub struct ForceDensity {
     data: Vec<f64>,
     offset: [usize; 3],
     len: usize,
-    /// per z line (i Ny + j): may be non-zero. Atomic so that the spreading's
-    /// threads, whose blocks of z planes share lines, can mark them (relaxed
-    /// stores of `true`: plain moves)
+    /// per z line (i Ny + j): may be non-zero. Set by the spreading before it
+    /// adds anything; atomic (relaxed: plain moves) so that the fluid step's
+    /// parts can read and clear the lines each owns through a shared borrow
     marked: Vec<AtomicBool>,
 }
 
@@ -25,14 +25,22 @@ pub struct ForceDensity {
 /// to the processor like a read of the store just made (4K aliasing) and
 /// waits for it; 1280 and 2560 bytes apart, the three never collide.
 /// (Measured: the spreading of the paper scene, one thread, 1.55 -> 0.63 ms.)
-const GAP: usize = 160;
+const GAP: usize = 160; // a multiple of 8: the components stay line-aligned
 
 impl ForceDensity {
     /// Zero everywhere, nothing marked.
     pub fn new(grid: &Grid) -> ForceDensity {
         let n = grid.len();
-        let offset = [0, n + GAP, 2 * (n + GAP)];
-        ForceDensity { data: vec![0.0; 3 * n + 2 * GAP], offset, len: n, marked: (0..grid.nx * grid.ny).map(|_| AtomicBool::new(false)).collect() }
+        let data = vec![0.0; 3 * n + 2 * GAP + 8];
+        // Each component starts on a 64-byte line (the allocation itself is
+        // only 16-byte aligned), so with Nz a multiple of 8 the spreading's
+        // blocks of 4 z planes of one colour never share a cache line: two
+        // threads spreading neighbouring blocks would otherwise pass the
+        // lines at their boundary back and forth (measured: two threads were
+        // no faster than one).
+        let shift = (64 - data.as_ptr() as usize % 64) % 64 / 8;
+        let offset = [shift, shift + n + GAP, shift + 2 * (n + GAP)];
+        ForceDensity { data, offset, len: n, marked: (0..grid.nx * grid.ny).map(|_| AtomicBool::new(false)).collect() }
     }
 
     /// Any field, every line marked.
@@ -56,7 +64,12 @@ impl ForceDensity {
         let (len, offset) = (self.len, self.offset);
         let (a, rest) = self.data.split_at_mut(offset[1]);
         let (b, c) = rest.split_at_mut(offset[2] - offset[1]);
-        ([Shared::new(&mut a[..len]), Shared::new(&mut b[..len]), Shared::new(&mut c[..len])], &self.marked)
+        ([Shared::new(&mut a[offset[0]..offset[0] + len]), Shared::new(&mut b[..len]), Shared::new(&mut c[..len])], &self.marked)
+    }
+
+    /// The marks, to set from one thread (the spreading's sequential pass).
+    pub(crate) fn marks_mut(&mut self) -> &mut [AtomicBool] {
+        &mut self.marked
     }
 
     /// Whether z line `l` (i Ny + j) is marked.
@@ -70,16 +83,6 @@ impl ForceDensity {
     }
 }
 
-/// Marks line `l` as holding force.
-#[inline(always)]
-pub(crate) fn mark(marked: &[AtomicBool], l: usize) {
-    // a load first: the threads spreading other z blocks mark the same lines,
-    // and a store each time would bounce the cache line between the cores
-    if !marked[l].load(Ordering::Relaxed) {
-        marked[l].store(true, Ordering::Relaxed);
-    }
-}
-
 /// Whether line `l` holds force; clears the mark (the caller zeroes the line).
 #[inline(always)]
 pub(crate) fn take(marked: &[AtomicBool], l: usize) -> bool {
@@ -88,4 +91,25 @@ pub(crate) fn take(marked: &[AtomicBool], l: usize) -> bool {
         marked[l].store(false, Ordering::Relaxed);
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn components_are_line_aligned_apart_in_the_page_and_round_trip() {
+        let grid = Grid::new(4, 4, 8, 0.25);
+        let f: [Vec<f64>; 3] = std::array::from_fn(|c| (0..grid.len()).map(|n| (n * 3 + c) as f64).collect());
+        let d = ForceDensity::from_fields(&grid, f.clone());
+        let parts = d.components();
+        for c in 0..3 {
+            assert_eq!(parts[c], &f[c][..], "component {c}");
+            assert_eq!(parts[c].as_ptr() as usize % 64, 0, "component {c} starts on a cache line");
+        }
+        // no two components at the same offset within a 4 KiB page
+        let page = |c: usize| parts[c].as_ptr() as usize % 4096;
+        assert!(page(0) != page(1) && page(1) != page(2) && page(0) != page(2));
+        assert!((0..grid.nx * grid.ny).all(|l| d.is_marked(l)));
+    }
 }
