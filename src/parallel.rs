@@ -68,31 +68,27 @@ macro_rules! avx2_dispatch {
         $(#[$m])*
         #[inline]
         $vis fn $name($($arg: $ty),*) $(-> $ret)? {
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                #[target_feature(enable = "avx2")]
-                unsafe fn avx2($($arg: $ty),*) $(-> $ret)? $body
-                // SAFETY: the feature was detected at run time
-                return unsafe { avx2($($arg),*) };
-            }
-            $body
+            avx2_dispatch!(@choose ($($arg: $ty),*) ($($ret)?) $body)
         }
     };
-    // the same for an unsafe fn (its caller keeps the contract of the doc)
+    // the same for an unsafe fn (its caller keeps the contract of its doc)
     ($(#[$m:meta])* $vis:vis unsafe fn $name:ident($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
         $(#[$m])*
         #[inline]
         $vis unsafe fn $name($($arg: $ty),*) $(-> $ret)? {
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                #[target_feature(enable = "avx2")]
-                unsafe fn avx2($($arg: $ty),*) $(-> $ret)? $body
-                // SAFETY: the feature was detected at run time; the caller keeps
-                // the function's own contract
-                return unsafe { avx2($($arg),*) };
-            }
-            $body
+            avx2_dispatch!(@choose ($($arg: $ty),*) ($($ret)?) $body)
         }
     };
+    (@choose ($($arg:ident : $ty:ty),*) ($($ret:ty)?) $body:block) => {{
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            #[target_feature(enable = "avx2")]
+            unsafe fn avx2($($arg: $ty),*) $(-> $ret)? $body
+            // SAFETY: the feature was detected at run time (and the caller of
+            // an unsafe fn keeps its own contract)
+            return unsafe { avx2($($arg),*) };
+        }
+        $body
+    }};
 }
 pub(crate) use avx2_dispatch;
