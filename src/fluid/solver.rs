@@ -329,11 +329,13 @@ impl FluidSolver {
                     }
                 }
                 for c in 0..3 {
+                    let tile = &p.tile[c][..(g1 - g0) * nzc];
                     for kz in 0..nzc {
                         // SAFETY: indices kz*nxy + l with l in this part's lines
                         let row = unsafe { spec[c].slice(kz * nxy + g0..kz * nxy + g1) };
                         for (l, v) in row.iter_mut().enumerate() {
-                            *v = p.tile[c][l * nzc + kz];
+                            // SAFETY: l < g1 - g0 and kz < nzc, inside `tile`
+                            *v = unsafe { *tile.get_unchecked(l * nzc + kz) };
                         }
                     }
                 }
@@ -358,10 +360,12 @@ impl FluidSolver {
                 let g1 = (g0 + GROUP).min(lines.end);
                 for c in 0..3 {
                     let tile = &mut p.tile[c];
+                    let filled = &mut tile[..(g1 - g0) * nzc];
                     for kz in 0..nzc {
                         let row = &spec_ro[c][kz * nxy + g0..kz * nxy + g1];
                         for (l, v) in row.iter().enumerate() {
-                            tile[l * nzc + kz] = *v;
+                            // SAFETY: l < g1 - g0 and kz < nzc, inside `filled`
+                            unsafe { *filled.get_unchecked_mut(l * nzc + kz) = *v };
                         }
                     }
                     for l in g0..g1 {
