@@ -47,8 +47,8 @@ impl ForceDensity {
     pub fn from_fields(grid: &Grid, f: [Vec<f64>; 3]) -> ForceDensity {
         assert!(f.iter().all(|c| c.len() == grid.len()), "one value per node");
         let mut d = ForceDensity::new(grid);
-        for c in 0..3 {
-            d.data[d.offset[c]..d.offset[c] + d.len].copy_from_slice(&f[c]);
+        for (o, fc) in d.offset.into_iter().zip(&f) {
+            d.data[o..o + d.len].copy_from_slice(fc);
         }
         d.marked.iter().for_each(|m| m.store(true, Ordering::Relaxed));
         d
