@@ -20,15 +20,9 @@ AMPS = [0.32, 0.48, 0.64]
 
 def main():
     args = C.cli(__doc__).parse_args()
-    freq = C.load_points("frequency_fast")
     pts = {C.fkey(f, a): dict(scene="fast", frequency=f, amplitude=a, t_end=20.0)
            for f in FREQS for a in AMPS if a != 0.64}  # a = 0.64: the frequency sweep's points
-    res = C.load_points(STUDY) if args.report_only else \
-        C.sweep(STUDY, pts, C.flow_task, args.scheduler, args.workers, args.force)
-    for f in FREQS:
-        if C.fkey(f) in freq:
-            res[C.fkey(f)] = freq[C.fkey(f)]
-    rows = [tables.summary_row(r) for r in res.values()]
+    rows = tables.rows_with_frequency_points(STUDY, pts, args, FREQS)
     rows.sort(key=lambda x: (x["a"], x["f"]))
     C.write_csv(C.RESULTS / "amplitude.csv",
                 ["a_cm", "f_Hz", "t_sim_s", "mean_flux_z20", "station_spread", "mean_uz", "pumping_flow_mean",

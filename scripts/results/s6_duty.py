@@ -21,15 +21,9 @@ def main():
     ap.add_argument("--freqs", default="2.45,4,1.2")
     args = ap.parse_args()
     FREQS = [float(x) for x in args.freqs.split(",")]
-    freq = C.load_points("frequency_fast")
     pts = {C.fkey(f, 0.64, d): dict(scene="fast", frequency=f, duty=d, t_end=20.0)
            for f in FREQS for d in DUTIES if d != 0.5}  # d = 0.5: the frequency sweep's points
-    res = C.load_points(STUDY) if args.report_only else \
-        C.sweep(STUDY, pts, C.flow_task, args.scheduler, args.workers, args.force)
-    for f in FREQS:
-        if C.fkey(f) in freq:
-            res[C.fkey(f)] = freq[C.fkey(f)]
-    rows = [tables.summary_row(r) for r in res.values()]
+    rows = tables.rows_with_frequency_points(STUDY, pts, args, FREQS)
     rows.sort(key=lambda x: (x["f"], x["d"]))
     C.write_csv(C.RESULTS / "duty.csv",
                 ["f_Hz", "d", "t_sim_s", "mean_flux_z20", "station_spread", "mean_uz", "pumping_flow_mean",

@@ -32,6 +32,19 @@ def summary_row(r):
             "wall_s": r.get("wall_s", float("nan")), "error": r.get("error", "")}
 
 
+def rows_with_frequency_points(study, pts, args, freqs):
+    """Runs `study`'s points (or, with --report-only, loads them from disk) and
+    adds the fast frequency sweep's points at `freqs` (its a = 0.64, d = 0.5
+    runs, which the amplitude and duty studies share); the summary rows."""
+    freq = C.load_points("frequency_fast")
+    res = C.load_points(study) if args.report_only else \
+        C.sweep(study, pts, C.flow_task, args.scheduler, args.workers, args.force)
+    for f in freqs:
+        if C.fkey(f) in freq:
+            res[C.fkey(f)] = freq[C.fkey(f)]
+    return [summary_row(r) for r in res.values()]
+
+
 def frequency_report(study, res, label, extra_md=""):
     plt = _plt()
     import numpy as np
