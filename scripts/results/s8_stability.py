@@ -73,37 +73,30 @@ def bisect_task(which, scale, window):
     kt, ks, kb = (params.get(n, BASE[n]) for n in ("kappa_t", "kappa_s", "kappa_b"))
     est = dt_estimate(kt, ks, kb)
     tried = []
+
+    def trial(dt):
+        ok, r = stable(dt, window, **params)
+        tried.append((dt, ok, r["wall_s"], r.get("messages", [])[-1:] if not ok else []))
+        return ok, r
+
     dt = min(0.016, 4 * est)
-    ok, r = stable(dt, window, **params)
-    tried.append((dt, ok, r["wall_s"], r.get("messages", [])[-1:] if not ok else []))
-    lo = hi = None
-    if ok:
-        lo = dt
-        while hi is None and dt < 0.2:
-            dt *= 2
-            ok, r = stable(dt, window, **params)
-            tried.append((dt, ok, r["wall_s"], r.get("messages", [])[-1:] if not ok else []))
-            if ok:
-                lo = dt
-            else:
-                hi = dt
-    else:
-        hi = dt
-        while lo is None and dt > 1e-6:
-            dt /= 2
-            ok, r = stable(dt, window, **params)
-            tried.append((dt, ok, r["wall_s"], r.get("messages", [])[-1:] if not ok else []))
-            if ok:
-                lo = dt
-            else:
-                hi = dt
+    ok, r = trial(dt)
+    lo, hi = (dt, None) if ok else (None, dt)
+    # bracket the limit: double dt while it is stable, halve it while it is not
+    grow = ok
+    while (hi is None and dt < 0.2) if grow else (lo is None and dt > 1e-6):
+        dt = dt * 2 if grow else dt / 2
+        ok, r = trial(dt)
+        if ok:
+            lo = dt
+        else:
+            hi = dt
     last_msg = next((m for _, o, _, m in reversed(tried) if not o and m), [])
     for _ in range(4):  # geometric bisection to hi/lo = 2^(1/16) ~ 1.04
         if lo is None or hi is None:
             break
         mid = math.sqrt(lo * hi)
-        ok, r = stable(mid, window, **params)
-        tried.append((mid, ok, r["wall_s"], r.get("messages", [])[-1:] if not ok else []))
+        ok, r = trial(mid)
         if ok:
             lo = mid
         else:
