@@ -16,7 +16,6 @@ fn main() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         let mut sp = Spreader::new(&grid, s.points.len(), threads);
         let mut f = ForceDensity::new(&grid);
-        let _ = &mut f;
         let mut best = f64::MAX;
         for _ in 0..200 {
             let t = Instant::now();

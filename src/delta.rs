@@ -6,7 +6,9 @@ use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, Shared};
 use rayon::prelude::*;
 
-/// Peskin's 4-point kernel phi(r), r in units of h.
+/// Peskin's 4-point kernel phi(r), r in units of h, as METHOD.md 2 writes it:
+/// the reference the stencils' weights are tested against (they evaluate the
+/// same function at four offsets with one square root, see `axis`).
 #[inline]
 pub fn phi(r: f64) -> f64 {
     let r = r.abs();

@@ -471,21 +471,9 @@ impl FluidSolver {
                 // SAFETY: kz planes are split between the parts
                 let plane = unsafe { spec.slice(k * plane_len..(k + 1) * plane_len) };
                 if forward {
-                    // (i, j) -> (j, i), then x lines out of place, back into the spectrum
-                    transpose(plane, &mut p.plane, nx, ny);
-                    if nx > 1 {
-                        fx.process_outofplace_with_scratch(&mut p.plane, plane, &mut p.fft_scratch);
-                    } else {
-                        plane.copy_from_slice(&p.plane);
-                    }
+                    x_forward(fx, plane, &mut p.plane, &mut p.fft_scratch, nx, ny);
                 } else {
-                    // x lines out of place, then (j, i) -> (i, j) back into the spectrum
-                    if nx > 1 {
-                        fx.process_outofplace_with_scratch(plane, &mut p.plane, &mut p.fft_scratch);
-                    } else {
-                        p.plane.copy_from_slice(plane);
-                    }
-                    transpose(&p.plane, plane, ny, nx);
+                    x_inverse(fx, plane, &mut p.plane, &mut p.fft_scratch, nx, ny);
                 }
             }
         };
@@ -498,9 +486,8 @@ impl FluidSolver {
         }
     }
 
-    /// Transforms of the real fields `u` into the spectra (unnormalised),
-    /// leaving them in the projection's (kz, j, i) layout.
-    pub fn forward(&mut self, u: &[Vec<f64>; 3]) {
+    /// The z transforms of the real fields `u` into the spectra, (kz, i, j).
+    fn forward_z(&mut self, u: &[Vec<f64>; 3]) {
         let nz = self.grid.nz;
         self.forward_fields(&|l, lines, _| {
             for c in 0..3 {
@@ -508,6 +495,12 @@ impl FluidSolver {
             }
             [0.0; 3]
         });
+    }
+
+    /// Transforms of the real fields `u` into the spectra (unnormalised),
+    /// leaving them in the projection's (kz, j, i) layout.
+    pub fn forward(&mut self, u: &[Vec<f64>; 3]) {
+        self.forward_z(u);
         if self.nzc > 1 {
             self.plane_pass(None, false);
         } else {
@@ -523,13 +516,7 @@ impl FluidSolver {
     /// Leaves `u` untouched (the inverse lands in `sink`, one field long).
     pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3], sink: &mut [Vec<f64>; 3]) {
         if self.nzc > 1 {
-            let nz = self.grid.nz;
-            self.forward_fields(&|l, lines, _| {
-                for c in 0..3 {
-                    lines[c].copy_from_slice(&u[c][l * nz..(l + 1) * nz]);
-                }
-                [0.0; 3]
-            });
+            self.forward_z(u);
             self.plane_pass(None, true);
         } else {
             self.forward(u);
@@ -612,6 +599,12 @@ fn xy_forward(fy: &Arc<dyn Fft<f64>>, fx: &Arc<dyn Fft<f64>>, plane: &mut [Compl
     if ny > 1 {
         fy.process_with_scratch(plane, scratch);
     }
+    x_forward(fx, plane, tmp, scratch, nx, ny);
+}
+
+/// The x half of [`xy_forward`]: (i, j) -> (j, i) in cache, then the x lines
+/// out of place back into the plane.
+fn x_forward(fx: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
     transpose(plane, tmp, nx, ny);
     if nx > 1 {
         fx.process_outofplace_with_scratch(tmp, plane, scratch);
@@ -620,14 +613,19 @@ fn xy_forward(fy: &Arc<dyn Fft<f64>>, fx: &Arc<dyn Fft<f64>>, plane: &mut [Compl
     }
 }
 
-/// The inverse of [`xy_forward`]: x then y inverse transforms, (j, i) in, (i, j) out.
-fn xy_inverse(iy: &Arc<dyn Fft<f64>>, ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+/// The x half of [`xy_inverse`]: the x lines out of place, then (j, i) -> (i, j) back.
+fn x_inverse(ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
     if nx > 1 {
         ix.process_outofplace_with_scratch(plane, tmp, scratch);
     } else {
         tmp.copy_from_slice(plane);
     }
     transpose(tmp, plane, ny, nx);
+}
+
+/// The inverse of [`xy_forward`]: x then y inverse transforms, (j, i) in, (i, j) out.
+fn xy_inverse(iy: &Arc<dyn Fft<f64>>, ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+    x_inverse(ix, plane, tmp, scratch, nx, ny);
     if ny > 1 {
         iy.process_with_scratch(plane, scratch);
     }
