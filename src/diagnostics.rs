@@ -66,6 +66,81 @@ pub struct Diagnostics {
     pub mixing: Option<f64>,
     /// Shannon entropy S of the tracers, when tracers are on
     pub entropy: Option<f64>,
+    /// the sealed loop (METHOD.md 9), when the scene has a baffle
+    pub looped: Option<LoopDiagnostics>,
+}
+
+/// The sealed loop's measurements (METHOD.md section 9), from u^{n+1}.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct LoopDiagnostics {
+    /// pressure head of the last step, dyne/cm^2
+    pub dp: f64,
+    /// Q_loop = Lx Ly mean(u_z), cm^3/s
+    pub flow: f64,
+    /// time integral of Q_loop, cm^3
+    pub flow_integral: f64,
+    /// (1/t) int Q_loop dt, cm^3/s
+    pub mean_flow: f64,
+    /// mean Q_loop over the last complete cycle, cm^3/s (0 before the first)
+    pub cycle_flow: f64,
+    /// largest and smallest Q_loop over the last complete cycle, cm^3/s
+    pub cycle_max_flow: f64,
+    pub cycle_min_flow: f64,
+    /// (max - min)/mean over the last complete cycle (0 when the mean is 0)
+    pub cycle_pulsatility: f64,
+    /// fraction of the last complete cycle's time with Q_loop < 0
+    pub cycle_reverse_fraction: f64,
+    /// hydraulic power dp Q_loop, erg/s
+    pub hydraulic_power: f64,
+    /// its time integral, erg
+    pub hydraulic_work: f64,
+    /// its integral over the last complete cycle, erg
+    pub cycle_hydraulic_work: f64,
+    /// the baffle's mean, most negative and most positive z - z_b, cm
+    pub baffle_dz_mean: f64,
+    pub baffle_dz_min: f64,
+    pub baffle_dz_max: f64,
+    /// total z force of the baffle's points on the fluid, dyne
+    pub baffle_force_z: f64,
+    /// max over z node planes of |sum_ij u_z h^2 - Q_loop| (the kz = Nz/2
+    /// mode the projection leaves alone), cm^3/s
+    pub plane_flux_deviation: f64,
+}
+
+/// The running extremes of the current cycle (completed into the last cycle's
+/// waveform at each cycle boundary).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct LoopCycle {
+    pub last_flow_integral: f64,
+    pub last_hydraulic_work: f64,
+    pub max_flow: f64,
+    pub min_flow: f64,
+    /// time with Q_loop < 0 so far in this cycle, s
+    pub reverse_time: f64,
+}
+
+impl LoopCycle {
+    /// A fresh cycle: no extremes yet.
+    pub fn fresh(flow_integral: f64, hydraulic_work: f64) -> LoopCycle {
+        LoopCycle {
+            last_flow_integral: flow_integral,
+            last_hydraulic_work: hydraulic_work,
+            max_flow: f64::NEG_INFINITY,
+            min_flow: f64::INFINITY,
+            reverse_time: 0.0,
+        }
+    }
+}
+
+/// Q_loop's spread over the z node planes: the largest |sum_ij u_z h^2 - Q_loop|.
+pub fn plane_flux_deviation(uz: &[f64], nxy: usize, nz: usize, h: f64, q_loop: f64, sums: &mut [f64]) -> f64 {
+    sums.iter_mut().for_each(|s| *s = 0.0);
+    for l in 0..nxy {
+        for (s, v) in sums.iter_mut().zip(&uz[l * nz..(l + 1) * nz]) {
+            *s += v;
+        }
+    }
+    sums.iter().map(|s| (s * h * h - q_loop).abs()).fold(0.0, f64::max)
 }
 
 /// Flux integrals, work and time at the last two cycle boundaries
@@ -76,10 +151,13 @@ pub struct CycleMarks {
     pub last_flux_integral: Vec<f64>,
     pub last_work: f64,
     pub cycle_index: i64,
+    /// the sealed loop's current cycle, when there is a baffle
+    #[serde(default)]
+    pub looped: Option<LoopCycle>,
 }
 
 use crate::grid::Grid;
-use crate::scene::Scene;
+use crate::scene::{MixingPart, Scene, TubePart};
 use crate::structure::TubeGeometry;
 
 /// The flux stations: planes across the lumen (METHOD.md section 7).
@@ -99,8 +177,8 @@ impl Stations {
     /// Stations at z_s + q L/(n-1), q = 0..n-1 (n = 5: ends, quarters, middle);
     /// cell areas by S x S sub-cell centres inside (or on) the circle of radius R
     /// about the fixed initial axis.
-    pub fn new(scene: &Scene, grid: &Grid, g: &TubeGeometry) -> Stations {
-        let n = scene.n_stations;
+    pub fn new(t: &TubePart, grid: &Grid, g: &TubeGeometry) -> Stations {
+        let n = t.n_stations;
         let z: Vec<f64> = (0..n)
             .map(|q| if n == 1 { g.z_start + 0.5 * g.length } else { g.z_start + q as f64 * g.length / (n - 1) as f64 })
             .collect();
@@ -121,7 +199,7 @@ impl Stations {
                 }
             })
             .collect();
-        let sub = scene.area_subsamples;
+        let sub = t.area_subsamples;
         let r2 = g.radius * g.radius;
         let mut cells = Vec::new();
         let mut disc_area = 0.0;
@@ -216,8 +294,8 @@ pub struct Mixing {
 
 impl Mixing {
     /// 27 tracers on a 3x3x3 lattice in each cell whose centre has z >= Lz/2.
-    pub fn new(scene: &Scene) -> (Mixing, Vec<[f64; 3]>) {
-        let cells = scene.mixing_cells;
+    pub fn new(scene: &Scene, part: &MixingPart) -> (Mixing, Vec<[f64; 3]>) {
+        let cells = part.mixing_cells;
         let side = [scene.lx / cells[0] as f64, scene.ly / cells[1] as f64, scene.lz / cells[2] as f64];
         let mut tracers = Vec::new();
         for ci in 0..cells[0] {

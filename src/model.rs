@@ -346,13 +346,12 @@ impl TubePump {
                 ModelError::error(format!("parameter `{}` = {text} on scene {}: {}", var.info().name, scene.name, describe(&e)))
             })?;
         }
-        let f = self.input_or_scene(0, scene.frequency);
-        let a = self.input_or_scene(1, scene.amplitude);
-        let d = self.input_or_scene(2, scene.duty);
+        let (f0, a0, d0) = scene.forcing();
+        let f = self.input_or_scene(0, f0);
+        let a = self.input_or_scene(1, a0);
+        let d = self.input_or_scene(2, d0);
         scene.check_forcing(f, a, d).map_err(|e| ModelError::error(format!("{} (scene {})", describe(&e), scene.name)))?;
-        scene.frequency = f;
-        scene.amplitude = a;
-        scene.duty = d;
+        scene.put_forcing(f, a, d);
         Ok(scene)
     }
 
@@ -381,14 +380,12 @@ impl TubePump {
                 scene.nz,
                 scene.spacing(),
                 scene.dt,
-                scene.frequency,
-                scene.amplitude,
-                scene.duty
+                scene.forcing().0,
+                scene.forcing().1,
+                scene.forcing().2
             ));
             // Inputs left to the scene now read the scene's values.
-            self.values.frequency = scene.frequency;
-            self.values.amplitude = scene.amplitude;
-            self.values.duty = scene.duty;
+            (self.values.frequency, self.values.amplitude, self.values.duty) = scene.forcing();
             self.time = self.start_time;
             self.last = LastStep::default();
             self.run = Some(Run {
@@ -464,12 +461,12 @@ impl TubePump {
             Var::SceneJson => Value::String(s.to_json()),
             Var::H => real(s.spacing()),
             Var::SubstepMax => real(s.dt),
-            Var::TubeRadius => real(s.radius),
-            Var::TubeLength => real(s.length),
+            Var::TubeRadius => real(s.tube().map_or(0.0, |t| t.radius)),
+            Var::TubeLength => real(s.tube().map_or(0.0, |t| t.length)),
             Var::Nx => int(s.nx as u64),
             Var::Ny => int(s.ny as u64),
             Var::Nz => int(s.nz as u64),
-            Var::NStations => int(s.n_stations as u64),
+            Var::NStations => int(s.tube().map_or(0, |t| t.n_stations) as u64),
             Var::StationZ1 => real(at(&d.station_z, 0)),
             Var::StationZ2 => real(at(&d.station_z, 1)),
             Var::StationZ3 => real(at(&d.station_z, 2)),
@@ -805,15 +802,16 @@ mod tests {
         let p = Scene::paper();
         let v = Values::start();
         assert_eq!(v.scene, "paper");
-        assert_eq!((v.frequency, v.amplitude, v.duty), (p.frequency, p.amplitude, p.duty));
+        assert_eq!((v.frequency, v.amplitude, v.duty), p.forcing());
         assert_eq!((v.mu, v.rho), (p.mu, p.rho));
-        assert_eq!((v.kappa_t, v.kappa_s, v.kappa_b), (p.kappa_t, p.kappa_s, p.kappa_b));
+        let t = p.tube().unwrap();
+        assert_eq!((v.kappa_t, v.kappa_s, v.kappa_b), (t.kappa_t, t.kappa_s, t.kappa_b));
         assert_eq!(v.scheme, "volume_conserved");
         assert_eq!(serde_json::to_value(p.scheme).unwrap(), serde_json::Value::String(v.scheme.clone()));
-        assert_eq!(v.tracers, p.mixing);
+        assert_eq!(v.tracers, p.mixing().is_some());
         assert_eq!(v.threads as usize, p.threads);
         assert_eq!((v.resolution, v.dt), (1.0, 0.0));
-        assert_eq!(Var::Amplitude.info().max, Some(p.radius), "amplitude's max is the tube radius");
+        assert_eq!(Var::Amplitude.info().max, Some(t.radius), "amplitude's max is the tube radius");
         // With every value at its start, the effective scene is the paper scene.
         let m = TubePump::instantiate(None);
         assert_eq!(m.effective_scene().unwrap(), p);
@@ -896,7 +894,7 @@ mod tests {
         set(&mut m, Var::Threads, Value::Integer(1)).unwrap();
         set(&mut m, Var::Frequency, Value::Real(2.0)).unwrap();
         let s = m.effective_scene().unwrap();
-        assert_eq!((s.mu, s.dt, s.mixing, s.threads, s.frequency), (0.02, 0.002, true, 1, 2.0));
+        assert_eq!((s.mu, s.dt, s.mixing().is_some(), s.threads, s.forcing().0), (0.02, 0.002, true, 1, 2.0));
         assert_eq!(s.scheme, crate::scene::Scheme::Typical);
         set(&mut m, Var::Resolution, Value::Real(2.0)).unwrap();
         let s = m.effective_scene().unwrap();

@@ -1,7 +1,7 @@
 //! Targets of the pumping section from the integrated phase (METHOD.md section 5,
 //! paper eqs. 2.13-2.16 reconstructed).
 
-use crate::scene::{PumpingKind, Scene};
+use crate::scene::{PumpingKind, PumpingPart, Scene};
 use crate::structure::{Tethers, TubeGeometry};
 use std::f64::consts::PI;
 
@@ -35,10 +35,10 @@ pub struct Pumping {
 impl Pumping {
     /// The pumping section of a tube: rings with |z0 - z_c| <= l_p/2 (with a
     /// 1e-9 L tolerance), z_c = z_s + 0.375 L, l_p = 0.25 L by default.
-    pub fn for_tube(s: &Scene, g: &TubeGeometry) -> Pumping {
-        let z_c = g.z_start + s.pump_center_frac * g.length;
-        let l_p = s.pump_length_frac * g.length;
-        let mut p = Pumping { kind: s.pumping, radius: g.radius, axis: g.axis, z_c, l_p, lz: s.lz, points: Vec::new() };
+    pub fn for_tube(s: &Scene, pp: &PumpingPart, g: &TubeGeometry) -> Pumping {
+        let z_c = g.z_start + pp.pump_center_frac * g.length;
+        let l_p = pp.pump_length_frac * g.length;
+        let mut p = Pumping { kind: pp.kind, radius: g.radius, axis: g.axis, z_c, l_p, lz: s.lz, points: Vec::new() };
         for k1 in 0..g.m2 {
             let z0 = g.z0(k1);
             if (z0 - z_c).abs() > 0.5 * l_p + 1e-9 * g.length {
@@ -98,8 +98,8 @@ mod tests {
     #[test]
     fn raised_cosine_peaks_at_the_amplitude_and_vanishes_outside_the_window() {
         let s = Scene::paper();
-        let (_, g) = tube::build(&s);
-        let p = Pumping::for_tube(&s, &g);
+        let (_, g) = tube::build(&s, s.tube().unwrap());
+        let p = Pumping::for_tube(&s, s.pumping().unwrap(), &g);
         assert_eq!(p.points.len(), 33 * 80, "the paper scene pumps rings k1 = 32..64");
         let peak = p.displacement_at_centre(0.25, 0.64, 0.5);
         assert!((peak - 0.64).abs() < 1e-15);

@@ -27,7 +27,7 @@ pub enum Dimension {
 
 impl Dimension {
     pub fn of(scene: &crate::Scene) -> Dimension {
-        match scene.structure {
+        match scene.structure() {
             crate::scene::StructureKind::Tube => Dimension::Three,
             crate::scene::StructureKind::Circle => Dimension::Two,
         }

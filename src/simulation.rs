@@ -2,21 +2,23 @@
 //! whole state.
 
 use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
-use crate::diagnostics::{enclosed_volume, wall_displacement, CycleMarks, Mixing, Stations};
+use crate::diagnostics::{
+    enclosed_volume, plane_flux_deviation, wall_displacement, CycleMarks, LoopCycle, LoopDiagnostics, Mixing, Stations,
+};
 use crate::fluid::solver::{FieldStats, FluidSolver};
 use crate::fluid::ForceDensity;
 use crate::grid::Grid;
 use crate::phases::{Laps, PhaseTimes};
 use crate::pumping::Pumping;
-use crate::scene::{StructureKind, Scene};
-use crate::structure::{circle, tube, Structure, TubeGeometry};
+use crate::scene::Scene;
+use crate::structure::{baffle, circle, tube, BaffleGeometry, Structure, TubeGeometry};
 use crate::{Diagnostics, Error, State};
 
 /// With `threads = 0`, 3-D grids with fewer nodes than this run on one thread.
 pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
 
-/// Format version of [`State`].
-pub const STATE_VERSION: u32 = 1;
+/// Format version of [`State`] (2: the scene's parts, the pressure head, the loop).
+pub const STATE_VERSION: u32 = 2;
 
 pub struct Simulation {
     scene: Scene,
@@ -28,6 +30,7 @@ pub struct Simulation {
     f: ForceDensity,
     structure: Structure,
     tube: Option<TubeGeometry>,
+    baffle: Option<BaffleGeometry>,
     pumping: Option<Pumping>,
     stations: Option<Stations>,
     /// ring nearest the pump centre, for the wall displacement
@@ -44,8 +47,12 @@ pub struct Simulation {
     frequency: f64,
     amplitude: f64,
     duty: f64,
+    /// the load's pressure head, dyne/cm^2 (0 without a baffle)
+    pressure_head: f64,
     phase: f64,
     diag: Diagnostics,
+    /// per z plane: sum of u_z (the loop's plane fluxes; empty without a baffle)
+    plane_sums: Vec<f64>,
     marks: CycleMarks,
     pool: Option<rayon::ThreadPool>,
     threads: usize,
@@ -61,27 +68,38 @@ impl Simulation {
     pub fn new(scene: Scene) -> Result<Simulation, Error> {
         scene.validate()?;
         let grid = Grid::new(scene.nx, scene.ny, scene.nz, scene.spacing());
-        let (structure, tube) = match scene.structure {
-            StructureKind::Tube => {
-                let (s, g) = tube::build(&scene);
+        // only the parts the scene has are built
+        let (mut structure, tube) = match (scene.tube(), scene.circle_part()) {
+            (Some(t), _) => {
+                let (s, g) = tube::build(&scene, t);
                 (s, Some(g))
             }
-            StructureKind::Circle => (circle::build(&scene), None),
+            (None, Some(c)) => (circle::build(&scene, c), None),
+            (None, None) => unreachable!("a validated scene has a tube or a circle"),
         };
-        let pumping = tube.as_ref().filter(|_| structure.tethers.is_some()).map(|g| Pumping::for_tube(&scene, g));
-        let stations = tube.as_ref().filter(|_| scene.n_stations > 0).map(|g| Stations::new(&scene, &grid, g));
-        let centre_ring = tube
-            .as_ref()
-            .map(|g| {
-                let z_c = g.z_start + scene.pump_center_frac * g.length;
+        let baffle = scene.baffle().map(|b| baffle::append(&mut structure, &scene, b));
+        let pumping = match (scene.pumping(), &tube) {
+            (Some(p), Some(g)) if structure.tethers_of("tube").is_some() => Some(Pumping::for_tube(&scene, p, g)),
+            _ => None,
+        };
+        let stations = match (scene.tube(), &tube) {
+            (Some(t), Some(g)) if t.n_stations > 0 => Some(Stations::new(t, &grid, g)),
+            _ => None,
+        };
+        let centre_ring = match (scene.pumping(), &tube) {
+            (Some(p), Some(g)) => {
+                let z_c = g.z_start + p.pump_center_frac * g.length;
                 (((z_c - g.z_start) / g.ds).round().max(0.0) as usize).min(g.m2 - 1)
-            })
-            .unwrap_or(0);
-        let (mixing, tracers) = if scene.mixing {
-            let (m, t) = Mixing::new(&scene);
-            (Some(m), t)
-        } else {
-            (None, Vec::new())
+            }
+            (None, Some(g)) => ((0.375 * (g.m2 - 1) as f64).round() as usize).min(g.m2 - 1),
+            _ => 0,
+        };
+        let (mixing, tracers) = match scene.mixing() {
+            Some(part) => {
+                let (m, t) = Mixing::new(&scene, part);
+                (Some(m), t)
+            }
+            None => (None, Vec::new()),
         };
         let n = grid.len();
         let np = structure.len();
@@ -103,9 +121,16 @@ impl Simulation {
             dt: scene.dt,
             mixing: mixing.as_ref().map(|_| 0.0),
             entropy: mixing.as_ref().map(|m| m.s0),
+            looped: baffle.map(|_| LoopDiagnostics { dp: scene.pressure_head(), ..LoopDiagnostics::default() }),
             ..Diagnostics::default()
         };
-        let marks = CycleMarks { last_t: 0.0, last_flux_integral: vec![0.0; nstations], last_work: 0.0, cycle_index: 0 };
+        let marks = CycleMarks {
+            last_t: 0.0,
+            last_flux_integral: vec![0.0; nstations],
+            last_work: 0.0,
+            cycle_index: 0,
+            looped: baffle.map(|_| LoopCycle::fresh(0.0, 0.0)),
+        };
         let threads = match scene.threads {
             // automatic: a small 3-D grid gains nothing from a second thread
             // (fast, 32k nodes: 2.23 ms/step on one, 2.39 on two), so it leaves
@@ -127,15 +152,18 @@ impl Simulation {
         };
         let ntracers = tracers.len();
         let solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection, threads);
+        let (frequency, amplitude, duty) = scene.forcing();
         let spreader = Spreader::new(&grid, np, threads);
         Ok(Simulation {
             threads,
             spreader,
             transform_sink: None,
             phase_times: PhaseTimes::default(),
-            frequency: scene.frequency,
-            amplitude: scene.amplitude,
-            duty: scene.duty,
+            frequency,
+            amplitude,
+            duty,
+            pressure_head: scene.pressure_head(),
+            plane_sums: if baffle.is_some() { vec![0.0; grid.nz] } else { Vec::new() },
             phase: 0.0,
             grid,
             solver,
@@ -148,6 +176,7 @@ impl Simulation {
             velocity_at_tracers: vec![[0.0; 3]; ntracers],
             structure,
             tube,
+            baffle,
             pumping,
             stations,
             centre_ring,
@@ -206,7 +235,8 @@ impl Simulation {
     fn advance_one(&mut self, dt: f64) -> Result<(), Error> {
         let mut laps = Laps::start();
         // (1) targets Z^n from the phase at t_n
-        if let (Some(p), Some(t)) = (&self.pumping, &mut self.structure.tethers) {
+        if let (Some(p), Some(t)) = (&self.pumping, self.structure.tethers.first_mut()) {
+            // the tube's family is the first (tube::build makes it)
             p.update_targets(self.phase, self.amplitude, self.duty, t);
         }
         // (2) forces F^n from X^n, and the delta stencils at X^n: both only read
@@ -225,7 +255,9 @@ impl Simulation {
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         laps.lap(&mut self.phase_times, 1);
-        // (4) fluid step to u^{n+1}
+        // (4) fluid step to u^{n+1}, with the load -(dp/Lz) e_z on every node
+        // added after the spreading (METHOD.md 9)
+        self.solver.body_force = [0.0, 0.0, -self.pressure_head / self.grid.lz];
         let stats = self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.phase_times);
         laps = Laps::start();
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
@@ -272,7 +304,7 @@ impl Simulation {
 
     /// P^n = sum over pumping points of kappa_t (Z^n - X^n).U w, erg/s.
     fn pump_power(&self) -> f64 {
-        let (Some(p), Some(t)) = (&self.pumping, &self.structure.tethers) else { return 0.0 };
+        let (Some(p), Some(t)) = (&self.pumping, self.structure.tethers.first()) else { return 0.0 };
         let x = &self.structure.points;
         let mut power = 0.0;
         for pp in &p.points {
@@ -314,6 +346,10 @@ impl Simulation {
         d.mean_uz = sum_uz / n as f64;
         d.advection_force_z = advection_force_z;
         d.wall_force_z = self.force.iter().zip(&self.structure.weight).map(|(f, w)| f[2] * w).sum();
+        if let (Some(b), Some(l)) = (&self.baffle, d.looped.as_mut()) {
+            let r = b.range();
+            l.baffle_force_z = self.force[r.clone()].iter().zip(&self.structure.weight[r]).map(|(f, w)| f[2] * w).sum();
+        }
         d.wall_impulse_z += dt * d.wall_force_z;
         d.advection_impulse_z += dt * d.advection_force_z;
         if cfl >= self.scene.cfl_limit {
@@ -328,10 +364,35 @@ impl Simulation {
                 d.pumping_flux[q] = d.flux[q] - d.mean_uz * st.disc_area;
             }
         }
+        if let (Some(b), Some(l), Some(lc)) = (&self.baffle, d.looped.as_mut(), self.marks.looped.as_mut()) {
+            // METHOD.md 9: Q_loop = Lx Ly mean(u_z), integrated like the station fluxes
+            l.dp = self.pressure_head;
+            l.flow = self.grid.lx * self.grid.ly * d.mean_uz;
+            l.flow_integral += dt * l.flow;
+            l.mean_flow = l.flow_integral / d.t;
+            l.hydraulic_power = l.dp * l.flow;
+            l.hydraulic_work += dt * l.hydraulic_power;
+            lc.max_flow = lc.max_flow.max(l.flow);
+            lc.min_flow = lc.min_flow.min(l.flow);
+            if l.flow < 0.0 {
+                lc.reverse_time += dt;
+            }
+            (l.baffle_dz_mean, l.baffle_dz_min, l.baffle_dz_max) = baffle::displacement(&self.structure.points, b);
+            l.plane_flux_deviation = plane_flux_deviation(uz, self.grid.nx * self.grid.ny, self.grid.nz, h, l.flow, &mut self.plane_sums);
+        }
         // the last complete forcing cycle: between the last two steps at which
         // floor(phase + 1e-9) increased (t = 0 counts as the first)
         let cycle = (self.phase + 1e-9).floor() as i64;
         if cycle > self.marks.cycle_index {
+            if let (Some(l), Some(lc)) = (d.looped.as_mut(), self.marks.looped.as_mut()) {
+                let span = d.t - self.marks.last_t;
+                l.cycle_flow = (l.flow_integral - lc.last_flow_integral) / span;
+                l.cycle_hydraulic_work = l.hydraulic_work - lc.last_hydraulic_work;
+                (l.cycle_max_flow, l.cycle_min_flow) = (lc.max_flow, lc.min_flow);
+                l.cycle_pulsatility = if l.cycle_flow != 0.0 { (lc.max_flow - lc.min_flow) / l.cycle_flow } else { 0.0 };
+                l.cycle_reverse_fraction = lc.reverse_time / span;
+                *lc = LoopCycle::fresh(l.flow_integral, l.hydraulic_work);
+            }
             let span = d.t - self.marks.last_t;
             for q in 0..d.flux.len() {
                 d.cycle_mean_flux[q] = (d.flux_integral[q] - self.marks.last_flux_integral[q]) / span;
@@ -379,10 +440,30 @@ impl Simulation {
     /// is integrated, so the target does not jump. Refused values change nothing.
     pub fn set_forcing(&mut self, frequency: f64, amplitude: f64, duty: f64) -> Result<(), Error> {
         self.scene.check_forcing(frequency, amplitude, duty)?;
+        // the scene in use says the forcing in use
+        self.scene.put_forcing(frequency, amplitude, duty);
         self.frequency = frequency;
         self.amplitude = amplitude;
         self.duty = duty;
         Ok(())
+    }
+
+    /// The pressure head the pump works against, dyne/cm^2 (METHOD.md 9).
+    pub fn pressure_head(&self) -> f64 {
+        self.pressure_head
+    }
+
+    /// Changes the pressure head between steps; a nonzero head needs the
+    /// baffle. Refused values change nothing.
+    pub fn set_pressure_head(&mut self, dp: f64) -> Result<(), Error> {
+        self.scene.check_pressure_head(dp)?;
+        self.pressure_head = dp;
+        Ok(())
+    }
+
+    /// The baffle's points in the structure, when the scene has one.
+    pub fn baffle(&self) -> Option<&BaffleGeometry> {
+        self.baffle.as_ref()
     }
 
     /// The whole state: fields, points, tracers, time, phase, accumulators.
@@ -398,6 +479,8 @@ impl Simulation {
             frequency: self.frequency,
             amplitude: self.amplitude,
             duty: self.duty,
+            parts: self.scene.parts.names().iter().map(|n| n.to_string()).collect(),
+            pressure_head: self.pressure_head,
             u: self.u.clone(),
             points: self.structure.points.clone(),
             tracers: self.tracers.clone(),
@@ -416,6 +499,10 @@ impl Simulation {
         s.step = self.diag.step;
         s.phase = self.phase;
         (s.frequency, s.amplitude, s.duty) = (self.frequency, self.amplitude, self.duty);
+        s.pressure_head = self.pressure_head;
+        if s.parts.len() != self.scene.parts.names().len() {
+            s.parts = self.scene.parts.names().iter().map(|n| n.to_string()).collect();
+        }
         for c in 0..3 {
             s.u[c].clone_from(&self.u[c]);
         }
@@ -437,6 +524,10 @@ impl Simulation {
                 s.nx, s.ny, s.nz, self.grid.nx, self.grid.ny, self.grid.nz
             )));
         }
+        let parts = self.scene.parts.names();
+        if s.parts.len() != parts.len() || s.parts.iter().zip(&parts).any(|(a, b)| a != b) {
+            return Err(Error::StateMismatch(format!("parts {}, this simulation has {}", s.parts.join(", "), parts.join(", "))));
+        }
         let n = self.grid.len();
         if s.u.iter().any(|c| c.len() != n) {
             return Err(Error::StateMismatch("velocity arrays of the wrong length".into()));
@@ -450,6 +541,14 @@ impl Simulation {
         if s.diagnostics.flux.len() != self.diag.flux.len() || s.cycle_marks.last_flux_integral.len() != self.diag.flux.len() {
             return Err(Error::StateMismatch("a different number of flux stations".into()));
         }
+        if s.diagnostics.looped.is_some() != self.baffle.is_some() || s.cycle_marks.looped.is_some() != self.baffle.is_some() {
+            return Err(Error::StateMismatch("the loop's diagnostics do not fit this simulation's baffle".into()));
+        }
+        self.scene.check_forcing(s.frequency, s.amplitude, s.duty)?;
+        self.scene.check_pressure_head(s.pressure_head)?;
+        if !(s.t.is_finite() && s.phase.is_finite()) {
+            return Err(Error::StateMismatch(format!("time {} or phase {} not finite", s.t, s.phase)));
+        }
         for c in 0..3 {
             self.u[c].copy_from_slice(&s.u[c]);
         }
@@ -459,6 +558,7 @@ impl Simulation {
         self.frequency = s.frequency;
         self.amplitude = s.amplitude;
         self.duty = s.duty;
+        self.pressure_head = s.pressure_head;
         self.diag.clone_from(&s.diagnostics);
         self.marks.clone_from(&s.cycle_marks);
         Ok(())

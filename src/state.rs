@@ -19,6 +19,11 @@ pub struct State {
     pub frequency: f64,
     pub amplitude: f64,
     pub duty: f64,
+    /// the scene's parts (`tube`, `pumping`, `baffle`, ...), in the order the
+    /// points are stored: a state only fits a simulation with the same parts
+    pub parts: Vec<String>,
+    /// the load's pressure head, dyne/cm^2 (0 without a baffle)
+    pub pressure_head: f64,
     /// velocity on the nodes, index (i*Ny + j)*Nz + k, cm/s
     pub u: [Vec<f64>; 3],
     /// Lagrangian points (unwrapped), cm

@@ -132,13 +132,12 @@ pub fn velocity(nx: usize, ny: usize, nz: usize, h: f64, u: [&[f64]; 3]) -> Vtk 
 /// `dir/tracers.vtk` for a state of `scene` (binary legacy VTK, which ParaView opens).
 pub fn write_state(dir: &Path, scene: &Scene, state: &State) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let (m1, m2, axis) = match scene.structure {
-        crate::scene::StructureKind::Tube => {
-            (scene.m1, scene.m2, Some(([scene.lx / 2.0, scene.ly / 2.0], scene.radius)))
-        }
-        crate::scene::StructureKind::Circle => (state.points.len(), 1, None),
+    let (m1, m2, axis) = match scene.tube() {
+        Some(t) => (t.m1, t.m2, Some(([scene.lx / 2.0, scene.ly / 2.0], t.radius))),
+        None => (state.points.len(), 1, None),
     };
-    export(wall(&state.points, m1, m2, axis), &dir.join("wall.vtk"))?;
+    // the tube's points come first (a baffle's follow them)
+    export(wall(&state.points[..(m1 * m2).min(state.points.len())], m1, m2, axis), &dir.join("wall.vtk"))?;
     let h = scene.spacing();
     let u = [&state.u[0][..], &state.u[1][..], &state.u[2][..]];
     export(velocity(state.nx, state.ny, state.nz, h, u), &dir.join("velocity.vtk"))?;

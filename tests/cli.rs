@@ -45,11 +45,11 @@ fn scene_paper_prints_json_that_round_trips() {
 fn scene_list_names_the_builtins_and_set_changes_the_printed_scene() {
     let out = tubepump(&["scene", "--list"]);
     ok(&out);
-    assert_eq!(text(&out.stdout).lines().collect::<Vec<_>>(), ["paper", "fast", "circle"]);
+    assert_eq!(text(&out.stdout).lines().collect::<Vec<_>>(), ["paper", "fast", "circle", "paper_loop", "fast_loop"]);
     let out = tubepump(&["scene", "fast", "--set", "frequency=2.5", "--set", "dt=0.002"]);
     ok(&out);
     let s = Scene::from_json(&text(&out.stdout)).unwrap();
-    assert_eq!((s.frequency, s.dt), (2.5, 0.002));
+    assert_eq!((s.forcing().0, s.dt), (2.5, 0.002));
 }
 
 #[test]
@@ -142,7 +142,8 @@ fn save_state_writes_json_with_the_documented_fields() {
         assert!(c.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)));
     }
     let points = v["points"].as_array().unwrap();
-    assert_eq!(points.len(), fast.m1 * fast.m2, "M1 x M2 tube points");
+    let t = fast.tube().unwrap();
+    assert_eq!(points.len(), t.m1 * t.m2, "M1 x M2 tube points");
     assert!(points.iter().all(|p| p.as_array().is_some_and(|p| p.len() == 3)));
     assert_eq!(v["tracers"].as_array().map(Vec::len), Some(0), "no tracers without mixing");
     for key in ["t", "step", "flux", "mean_flux", "station_z", "volume0"] {
@@ -193,7 +194,8 @@ fn refine_puts_a_scene_on_a_finer_grid() {
     ok(&out);
     let s = Scene::from_json(&text(&out.stdout)).unwrap();
     let p = Scene::paper();
-    assert_eq!((s.nx, s.ny, s.nz, s.m1, s.m2, s.dt), (p.nx, p.ny, p.nz, p.m1, p.m2, p.dt * 2.0));
+    let (t, tp) = (s.tube().unwrap(), p.tube().unwrap());
+    assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.dt), (p.nx, p.ny, p.nz, tp.m1, tp.m2, p.dt * 2.0));
     let out = tubepump(&["scene", "fast", "--refine", "0"]);
     assert!(!out.status.success() && text(&out.stderr).contains("--refine"));
 }

@@ -36,7 +36,7 @@ impl Check {
 }
 
 fn run_case(name: &str, case: &Value) -> Check {
-    let scene = Scene::from_json(&case["scene"].to_string()).expect("reference scene loads");
+    let scene = Scene::from_reference_json(&case["scene"].to_string()).expect("reference scene loads");
     let mut sim = Simulation::new(Scene { threads: 1, ..scene }).unwrap();
     let steps = case["steps"].as_u64().unwrap();
     for _ in 0..steps {
@@ -108,14 +108,53 @@ fn run_case(name: &str, case: &Value) -> Check {
     if let Some(n) = case.get("N_points") {
         assert_eq!(sim.points().len() as u64, n.as_u64().unwrap());
     }
+    if case.get("Q_loop").is_some() {
+        check_loop(case, &sim, &mut c);
+    }
     c
 }
 
-#[test]
-fn golden_cases_match_the_independent_implementation() {
-    let Some(g) = golden() else {
-        panic!("../shared/reference/golden.json is missing: the golden test cannot run");
-    };
+/// The sealed loop's values (METHOD.md 9, `golden_loop.json`).
+fn check_loop(case: &Value, sim: &Simulation, c: &mut Check) {
+    let d = sim.diagnostics();
+    let l = d.looped.as_ref().expect("a loop case builds the loop's diagnostics");
+    let b = *sim.baffle().expect("a loop case has a baffle");
+    let want = |k: &str| case[k].as_f64().unwrap_or_else(|| panic!("golden_loop case lacks {k}"));
+    assert_eq!(b.count as u64, case["baffle_points"].as_u64().unwrap(), "baffle points");
+    c.value("baffle_z_b", b.z_b, want("baffle_z_b"), 0.0);
+    c.value("baffle_weight", sim.structure().weight[b.first], want("baffle_weight"), 0.0);
+    c.value("dp", l.dp, want("dp"), 0.0);
+    let q_scale = want("Q_loop").abs().max(1e-6);
+    c.value("Q_loop", l.flow, want("Q_loop"), 0.0);
+    c.value("Q_loop_int", l.flow_integral, want("Q_loop_int"), 0.0);
+    c.value("f_ave_loop", l.mean_flow, want("f_ave_loop"), 0.0);
+    c.value("hydraulic_power", l.hydraulic_power, want("hydraulic_power"), 0.0);
+    c.value("hydraulic_work", l.hydraulic_work, want("hydraulic_work"), 0.0);
+    // displacements are small differences of z ~ 12.5: compare against that scale
+    let z_scale = 1e-3 * b.z_b;
+    c.value("baffle_dz_mean", l.baffle_dz_mean, want("baffle_dz_mean"), z_scale);
+    c.value("baffle_dz_min", l.baffle_dz_min, want("baffle_dz_min"), z_scale);
+    c.value("baffle_dz_max", l.baffle_dz_max, want("baffle_dz_max"), z_scale);
+    c.value("F_total_z", d.wall_force_z, want("F_total_z"), 0.0);
+    c.value("F_total_baffle_z", l.baffle_force_z, want("F_total_baffle_z"), 0.0);
+    for (key, v) in case["X_baffle_at_points"].as_object().unwrap() {
+        let k = b.first + key.parse::<usize>().unwrap();
+        for q in 0..3 {
+            c.value(&format!("X_baffle[{key}][{q}]"), sim.points()[k][q], v[q].as_f64().unwrap(), 1.0);
+        }
+    }
+    // a small difference of large sums: absolute, as the case's conventions say
+    let (lx, ly) = (sim.grid().lx, sim.grid().ly);
+    let tol = 1e-10 * want("max_abs_u") * lx * ly;
+    let got = l.plane_flux_deviation;
+    let wanted = want("plane_flux_minus_Q_loop_max_abs");
+    println!("plane_flux_minus_Q_loop_max_abs: got {got:.6e}, want {wanted:.6e}, abs diff {:.2e} (tol {tol:.1e}; Q_loop {q_scale:.3})", (got - wanted).abs());
+    if !((got - wanted).abs() <= tol) {
+        c.failures.push(format!("plane_flux_minus_Q_loop_max_abs: got {got:e}, want {wanted:e}"));
+    }
+}
+
+fn check_file(g: &Value) {
     let mut all = Vec::new();
     for (name, case) in g["cases"].as_object().unwrap() {
         let c = run_case(name, case);
@@ -123,4 +162,19 @@ fn golden_cases_match_the_independent_implementation() {
         all.extend(c.failures.into_iter().map(|f| format!("{name}: {f}")));
     }
     assert!(all.is_empty(), "values off by more than {REL:e} relative:\n{}", all.join("\n"));
+}
+
+#[test]
+fn golden_cases_match_the_independent_implementation() {
+    let Some(g) = golden() else {
+        panic!("../shared/reference/golden.json is missing: the golden test cannot run");
+    };
+    check_file(&g);
+}
+
+#[test]
+fn golden_loop_cases_match_the_independent_implementation() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden_loop.json");
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}: the golden loop test cannot run"));
+    check_file(&serde_json::from_str(&text).expect("golden_loop.json is JSON"));
 }

@@ -30,7 +30,9 @@ fn steps_allocate_nothing() {
     for name in ["fast", "circle"] {
         let mut scene = Scene::builtin(name).unwrap();
         scene.threads = 1;
-        scene.mixing = name == "fast"; // tracers too
+        if name == "fast" {
+            scene.set("mixing", "true").unwrap(); // tracers too
+        }
         let mut sim = Simulation::new(scene).unwrap();
         sim.step().unwrap();
         let before = ALLOCATIONS.load(Ordering::SeqCst);

@@ -118,10 +118,9 @@ fn scene_command(a: SceneArgs) -> Result<(), String> {
         return Ok(());
     }
     if a.keys {
-        let mut keys = Scene::keys();
-        keys.sort();
-        for k in keys {
-            println!("{k}");
+        // by part: a scene's JSON holds the keys of its parts only
+        for (part, keys) in Scene::keys_by_part() {
+            println!("{part}: {}", keys.join(", "));
         }
         return Ok(());
     }
@@ -224,7 +223,8 @@ mod tests {
         let c = Changes { set: vec![("frequency".into(), "2".into())], refine: Some(2.0) };
         let s = load_scene("fast", &c).unwrap();
         let p = Scene::paper();
-        assert_eq!((s.nx, s.ny, s.nz, s.m1, s.m2, s.dt, s.frequency), (p.nx, p.ny, p.nz, p.m1, p.m2, 0.002, 2.0));
+        let (t, tp) = (s.tube().unwrap(), p.tube().unwrap());
+        assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.dt, s.forcing().0), (p.nx, p.ny, p.nz, tp.m1, tp.m2, 0.002, 2.0));
         assert!(load_scene("fast", &Changes { refine: Some(0.0), ..c.clone() }).unwrap_err().contains("--refine"));
         let args = c.to_args();
         assert_eq!(args, ["--set", "frequency=2", "--refine", "2"]);

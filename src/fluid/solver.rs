@@ -163,6 +163,8 @@ pub struct FluidSolver {
     /// per z line: sum of A(u)_c (momentum-conserving advection)
     line_sums: Vec<[f64; 3]>,
     line_stats: Vec<LineStats>,
+    /// a uniform body force on every node, dyne/cm^3 (the load of METHOD.md 9)
+    pub body_force: [f64; 3],
 }
 
 impl FluidSolver {
@@ -215,6 +217,7 @@ impl FluidSolver {
             parts,
             line_sums: vec![[0.0; 3]; nx * ny],
             line_stats: vec![LineStats::default(); nx * ny],
+            body_force: [0.0; 3],
         }
     }
 
@@ -273,12 +276,22 @@ impl FluidSolver {
             Advection::Upwind => -rho * self.line_sums.iter().map(|s| s[2]).sum::<f64>() * grid.cell_volume(),
             Advection::UpwindMomentumConserving | Advection::Off => 0.0,
         };
+        // A uniform addition C_c to the right-hand side: A's box mean removed
+        // (momentum-conserving advection) and the body force of the load
+        // (METHOD.md 9). After the z transforms a constant adds Nz C to the
+        // kz = 0 coefficient of every z line; the y/x transforms then carry it
+        // to k = 0 alone. (Adding N C at line (0, 0) alone, as this code did
+        // before, gave the right total momentum but put it all on one line.)
+        let n = grid.len() as f64;
         for c in 0..3 {
+            let mut uniform = self.body_force[c];
             if self.advection == Advection::UpwindMomentumConserving {
-                // Removing A's box mean changes only the k = 0 coefficient, where
-                // the transform is the sum over the nodes.
                 let total: f64 = self.line_sums.iter().map(|s| s[c]).sum();
-                self.spec[c][0] += Complex64::new(rho * total, 0.0);
+                uniform += rho * total / n;
+            }
+            if uniform != 0.0 {
+                let add = Complex64::new(uniform * nz as f64, 0.0);
+                self.spec[c][..grid.nx * grid.ny].iter_mut().for_each(|v| *v += add);
             }
         }
         let division = Division { rho_dt, mu: self.mu, norm: 1.0 / grid.len() as f64 };

@@ -2,21 +2,21 @@
 //! of radius R, joined by zero-rest-length springs, F = kappa_c d2X/ds2.
 
 use super::terms::{Spring, SpringFamily, SpringLaw, Structure};
-use crate::scene::Scene;
+use crate::scene::{CirclePart, Scene};
 use std::f64::consts::PI;
 
 /// N = round(2 pi R/(h/2)) unless the scene fixes it.
-pub fn point_count(s: &Scene) -> usize {
-    if s.circle_n != 0 {
-        s.circle_n
+pub fn point_count(s: &Scene, c: &CirclePart) -> usize {
+    if c.n != 0 {
+        c.n
     } else {
-        (2.0 * PI * s.circle_r / (0.5 * s.spacing())).round() as usize
+        (2.0 * PI * c.radius / (0.5 * s.spacing())).round() as usize
     }
 }
 
-pub fn build(s: &Scene) -> Structure {
-    let n = point_count(s);
-    let r = s.circle_r;
+pub fn build(s: &Scene, c: &CirclePart) -> Structure {
+    let n = point_count(s, c);
+    let r = c.radius;
     let ds = 2.0 * PI * r / n as f64;
     let w = ds * s.spacing();
     let x0: Vec<[f64; 3]> = (0..n)
@@ -28,10 +28,10 @@ pub fn build(s: &Scene) -> Structure {
     let springs = vec![SpringFamily {
         name: "membrane".into(),
         law: SpringLaw::ZeroRest,
-        stiffness: s.kappa_c,
+        stiffness: c.kappa_c,
         springs: (0..n).map(|k| Spring { a: k as u32, b: ((k + 1) % n) as u32, length: ds, w }).collect(),
     }];
-    Structure { points: x0.clone(), initial: x0, weight: vec![w; n], springs, bending: Vec::new(), tethers: None }
+    Structure { points: x0.clone(), initial: x0, weight: vec![w; n], springs, bending: Vec::new(), tethers: Vec::new() }
 }
 
 /// Enclosed area by the shoelace formula, cm^2.

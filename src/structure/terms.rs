@@ -53,9 +53,12 @@ pub struct BendingFamily {
     pub bends: Vec<Bend>,
 }
 
-/// Tethers F = kappa_t (Z - X) of the listed points to moving targets Z.
+/// Tethers F = kappa (Z - X) of the listed points to targets Z (the tube's
+/// move with the pumping; the baffle's stay at X0).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tethers {
+    /// which part they hold (`tube`, `baffle`)
+    pub name: String,
     /// dyne/cm^3
     pub stiffness: f64,
     pub points: Vec<u32>,
@@ -73,7 +76,8 @@ pub struct Structure {
     pub weight: Vec<f64>,
     pub springs: Vec<SpringFamily>,
     pub bending: Vec<BendingFamily>,
-    pub tethers: Option<Tethers>,
+    /// one family per part that tethers its points
+    pub tethers: Vec<Tethers>,
 }
 
 #[inline]
@@ -93,6 +97,15 @@ impl Structure {
 
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
+    }
+
+    /// The tether family of a part, by name.
+    pub fn tethers_of(&self, name: &str) -> Option<&Tethers> {
+        self.tethers.iter().find(|t| t.name == name)
+    }
+
+    pub fn tethers_of_mut(&mut self, name: &str) -> Option<&mut Tethers> {
+        self.tethers.iter_mut().find(|t| t.name == name)
     }
 
     /// Adds minus the energy gradient of every term, divided by the point's weight,
@@ -148,7 +161,7 @@ impl Structure {
                 f[q] /= w;
             }
         }
-        if let Some(t) = &self.tethers {
+        for t in &self.tethers {
             for (&p, z) in t.points.iter().zip(&t.target) {
                 let p = p as usize;
                 for q in 0..3 {
@@ -181,7 +194,7 @@ impl Structure {
                 e += 0.5 * fam.stiffness * s2 * t.w_over_d4;
             }
         }
-        if let Some(t) = &self.tethers {
+        for t in &self.tethers {
             for (&p, z) in t.points.iter().zip(&t.target) {
                 let d = sub(z, &x[p as usize]);
                 e += 0.5 * t.stiffness * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * self.weight[p as usize];

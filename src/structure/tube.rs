@@ -3,7 +3,7 @@
 //! bending families and a tether on every point.
 
 use super::terms::{Bend, BendingFamily, Spring, SpringFamily, SpringLaw, Structure, Tethers};
-use crate::scene::{BendingRest, Scene};
+use crate::scene::{BendingRest, Scene, TubePart};
 use std::f64::consts::PI;
 
 /// Where the tube's points sit, for the pumping and the diagnostics.
@@ -27,17 +27,19 @@ pub struct TubeGeometry {
 }
 
 impl TubeGeometry {
-    pub fn from_scene(s: &Scene) -> TubeGeometry {
-        TubeGeometry {
-            m1: s.m1,
-            m2: s.m2,
-            radius: s.radius,
-            length: s.length,
+    /// The tube of a scene's tube part (None: the scene has no tube).
+    pub fn from_scene(s: &Scene) -> Option<TubeGeometry> {
+        let t = s.tube()?;
+        Some(TubeGeometry {
+            m1: t.m1,
+            m2: t.m2,
+            radius: t.radius,
+            length: t.length,
             axis: [s.lx / 2.0, s.ly / 2.0],
-            z_start: (s.lz - s.length) / 2.0,
-            ds: s.length / (s.m2 - 1) as f64,
-            dr: 2.0 * PI * s.radius / s.m1 as f64,
-        }
+            z_start: (s.lz - t.length) / 2.0,
+            ds: t.length / (t.m2 - 1) as f64,
+            dr: 2.0 * PI * t.radius / t.m1 as f64,
+        })
     }
 
     #[inline]
@@ -74,17 +76,17 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 }
 
 /// The tube's points and force terms; only the terms with non-zero stiffness.
-pub fn build(s: &Scene) -> (Structure, TubeGeometry) {
-    let g = TubeGeometry::from_scene(s);
+pub fn build(s: &Scene, t: &TubePart) -> (Structure, TubeGeometry) {
+    let g = TubeGeometry::from_scene(s).expect("a scene with a tube part");
     let (m1, m2) = (g.m1, g.m2);
     let x0 = g.initial_points();
     let w = g.dr * g.ds;
     let mut springs = Vec::new();
-    if s.kappa_s != 0.0 {
+    if t.kappa_s != 0.0 {
         let family = |name: &str, pairs: Vec<(usize, usize)>| SpringFamily {
             name: name.to_string(),
             law: SpringLaw::RestLength,
-            stiffness: s.kappa_s,
+            stiffness: t.kappa_s,
             // rest length = the initial length (hoop: the chord, not dr)
             springs: pairs
                 .into_iter()
@@ -111,14 +113,14 @@ pub fn build(s: &Scene) -> (Structure, TubeGeometry) {
         springs.push(family("helical-", helix_down));
     }
     let mut bending = Vec::new();
-    if s.kappa_b != 0.0 {
+    if t.kappa_b != 0.0 {
         let family = |name: &str, d: f64, triples: Vec<(usize, usize, usize)>| BendingFamily {
             name: name.to_string(),
-            stiffness: s.kappa_b,
+            stiffness: t.kappa_b,
             bends: triples
                 .into_iter()
                 .map(|(a, b, c)| {
-                    let b0 = match s.bending_rest {
+                    let b0 = match t.bending_rest {
                         BendingRest::Initial => std::array::from_fn(|q| x0[a][q] - 2.0 * x0[b][q] + x0[c][q]),
                         BendingRest::Straight => [0.0; 3],
                     };
@@ -140,11 +142,15 @@ pub fn build(s: &Scene) -> (Structure, TubeGeometry) {
         bending.push(family("hoop", g.dr, hoop));
     }
     // Every point is tethered; non-pumping targets stay at X0, which holds the ends.
-    let tethers = (s.kappa_t != 0.0).then(|| Tethers {
-        stiffness: s.kappa_t,
-        points: (0..x0.len() as u32).collect(),
-        target: x0.clone(),
-    });
+    let tethers = (t.kappa_t != 0.0)
+        .then(|| Tethers {
+            name: "tube".into(),
+            stiffness: t.kappa_t,
+            points: (0..x0.len() as u32).collect(),
+            target: x0.clone(),
+        })
+        .into_iter()
+        .collect();
     let structure = Structure {
         points: x0.clone(),
         initial: x0.clone(),
@@ -201,10 +207,11 @@ mod tests {
     #[test]
     fn forces_are_minus_the_energy_gradient() {
         for rest in [BendingRest::Initial, BendingRest::Straight] {
-            let s = Scene { bending_rest: rest, ..Scene::fast() };
-            let (mut st, g) = build(&s);
+            let mut s = Scene::fast();
+            s.tube_mut().unwrap().bending_rest = rest;
+            let (mut st, g) = build(&s, s.tube().unwrap());
             // targets off X0 so the tethers pull too
-            if let Some(t) = &mut st.tethers {
+            for t in &mut st.tethers {
                 jiggle(&mut t.target, 0.05);
             }
             let mut x = st.initial.clone();
@@ -217,7 +224,7 @@ mod tests {
             check_against_energy(&st, &x, &probe);
         }
         let c = Scene::circle();
-        let st = circle::build(&c);
+        let st = circle::build(&c, c.circle_part().unwrap());
         let mut x = st.initial.clone();
         jiggle(&mut x, 0.01);
         check_against_energy(&st, &x, &[0, 1, 200, 401]);
@@ -226,33 +233,35 @@ mod tests {
     #[test]
     fn the_initial_tube_is_force_free() {
         let s = Scene::paper();
-        let (st, _) = build(&s);
+        let t = s.tube().unwrap().clone();
+        let (st, _) = build(&s, &t);
         let mut force = vec![[0.0; 3]; st.len()];
         st.compute_forces(&st.initial, &mut force);
         let worst = force.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         // rounding of the rest lengths only: compare with one spring's scale kappa_s/l0
-        assert!(worst < 1e-9 * s.kappa_s, "largest force at rest {worst} dyne/cm^2");
+        assert!(worst < 1e-9 * t.kappa_s, "largest force at rest {worst} dyne/cm^2");
         // and the literal B0 = 0 squeezes the hoops inward by about kappa_b/R^3
-        let (st, g) = build(&Scene { bending_rest: BendingRest::Straight, ..s.clone() });
+        let (st, g) = build(&s, &TubePart { bending_rest: BendingRest::Straight, ..t.clone() });
         st.compute_forces(&st.initial, &mut force);
         let k = g.index(g.m2 / 2, 0); // at theta = 0 inward is -x
-        let want = s.kappa_b / s.radius.powi(3);
+        let want = t.kappa_b / t.radius.powi(3);
         assert!(force[k][0] < 0.0 && (force[k][0].abs() - want).abs() < 0.05 * want, "{} vs {want}", force[k][0]);
     }
 
     #[test]
     fn circle_force_is_kappa_c_times_the_second_difference() {
         let s = Scene::circle();
-        let st = circle::build(&s);
+        let st = circle::build(&s, s.circle_part().unwrap());
         assert_eq!(st.len(), 402);
         let n = st.len();
-        let ds = 2.0 * PI * s.circle_r / n as f64;
+        let part = s.circle_part().unwrap();
+        let ds = 2.0 * PI * part.radius / n as f64;
         let mut f = vec![[0.0; 3]; n];
         st.compute_forces(&st.initial, &mut f);
         for k in [0, 100, 401] {
             let (a, b, c) = (st.initial[(k + n - 1) % n], st.initial[k], st.initial[(k + 1) % n]);
             for q in 0..2 {
-                let want = s.kappa_c * (a[q] - 2.0 * b[q] + c[q]) / (ds * ds);
+                let want = part.kappa_c * (a[q] - 2.0 * b[q] + c[q]) / (ds * ds);
                 assert!((f[k][q] - want).abs() < 1e-9 * want.abs().max(1.0));
             }
         }

@@ -1,0 +1,173 @@
+//! The parts a scene is made of (issue 10, item 2): the tube or the circle, the
+//! pumping, the baffle, the load, the mixing tracers. Each part holds its own
+//! keys (METHOD.md's names); a scene's JSON holds the keys of its parts and no
+//! others. A part's keys that a JSON scene leaves out take the defaults below
+//! (the `paper` scene's values).
+
+use serde::{Deserialize, Serialize};
+
+/// Rest second difference of the bending triples (METHOD.md section 4).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BendingRest {
+    /// B0 = the initial second difference: the initial tube is force-free.
+    Initial,
+    /// B0 = 0, the paper's literal text.
+    Straight,
+}
+
+/// Target motion of the pumping section (METHOD.md section 5).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PumpingKind {
+    /// Raised cosine in space and time, max inward motion = a (default).
+    RaisedCosine,
+    /// The printed formula (2.13), constant terms lost.
+    Literal,
+    /// Targets stay at X0; the forcing clock (phase) still runs.
+    Off,
+}
+
+/// The open elastic tube (METHOD.md section 4) and its flux stations (section 7).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct TubePart {
+    /// tube radius, cm
+    #[serde(rename = "R")]
+    pub radius: f64,
+    /// tube length, cm
+    #[serde(rename = "L")]
+    pub length: f64,
+    /// points around
+    #[serde(rename = "M1")]
+    pub m1: usize,
+    /// rings along the axis
+    #[serde(rename = "M2")]
+    pub m2: usize,
+    /// tether stiffness, dyne/cm^3
+    pub kappa_t: f64,
+    /// stretching stiffness, g/s^2
+    pub kappa_s: f64,
+    /// bending coefficient, g cm^2/s^2
+    pub kappa_b: f64,
+    pub bending_rest: BendingRest,
+    /// flux stations along the tube (section 7)
+    pub n_stations: usize,
+    /// sub-cells per side for the lumen cell areas
+    pub area_subsamples: usize,
+}
+
+impl Default for TubePart {
+    fn default() -> Self {
+        TubePart {
+            radius: 0.8,
+            length: 8.0,
+            m1: 80,
+            m2: 129,
+            kappa_t: 2000.0,
+            kappa_s: 200.0,
+            kappa_b: 26.5,
+            bending_rest: BendingRest::Initial,
+            n_stations: 5,
+            area_subsamples: 16,
+        }
+    }
+}
+
+/// The 2-D tensioned circle of the paper's Fig. 2 (METHOD.md section 8).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct CirclePart {
+    /// cm
+    #[serde(rename = "circle_R")]
+    pub radius: f64,
+    /// points on the circle; 0 = round(2 pi R / (h/2))
+    #[serde(rename = "circle_N")]
+    pub n: usize,
+    /// g cm/s^2
+    pub kappa_c: f64,
+}
+
+impl Default for CirclePart {
+    fn default() -> Self {
+        CirclePart { radius: 0.5, n: 0, kappa_c: 50.0 }
+    }
+}
+
+/// The squeezed section's targets (METHOD.md section 5).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct PumpingPart {
+    /// raised_cosine, literal or off (the JSON key `pumping`)
+    #[serde(rename = "pumping")]
+    pub kind: PumpingKind,
+    /// forcing frequency, Hz
+    #[serde(rename = "f", alias = "frequency")]
+    pub frequency: f64,
+    /// compression depth, cm
+    #[serde(rename = "a", alias = "amplitude")]
+    pub amplitude: f64,
+    /// compression duration as a fraction of the period
+    #[serde(rename = "d", alias = "duty")]
+    pub duty: f64,
+    /// centre of the pumping section, fraction of L from the left end
+    pub pump_center_frac: f64,
+    /// length of the pumping section, fraction of L
+    pub pump_length_frac: f64,
+}
+
+impl Default for PumpingPart {
+    fn default() -> Self {
+        PumpingPart {
+            kind: PumpingKind::RaisedCosine,
+            frequency: 4.0,
+            amplitude: 0.64,
+            duty: 0.5,
+            pump_center_frac: 0.375,
+            pump_length_frac: 0.25,
+        }
+    }
+}
+
+/// The baffle that seals the box's cross-section around the tube (METHOD.md
+/// section 9): the box becomes a closed loop through the tube.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct BafflePart {
+    /// tether stiffness of the baffle points to their initial positions, dyne/cm^3
+    pub kappa_bf: f64,
+    /// plane of the baffle, cm; None = z_s + L/16 (0.5 cm into the paper's tube)
+    pub z_b: Option<f64>,
+}
+
+/// METHOD.md 9: 4e5 acts as the rigid wall to within 2% on `paper_loop`.
+pub const KAPPA_BF_DEFAULT: f64 = 4e5;
+
+impl Default for BafflePart {
+    fn default() -> Self {
+        BafflePart { kappa_bf: KAPPA_BF_DEFAULT, z_b: None }
+    }
+}
+
+/// The pressure head the pump works against (METHOD.md section 9): a uniform
+/// body force -(dp/Lz) e_z on every node. Needs the baffle.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct LoadPart {
+    /// dyne/cm^2; positive opposes flow in +z
+    pub dp: f64,
+}
+
+/// Tracers and the mixing entropy (METHOD.md section 7).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct MixingPart {
+    /// cubes along x, y, z
+    pub mixing_cells: [usize; 3],
+}
+
+impl Default for MixingPart {
+    fn default() -> Self {
+        MixingPart { mixing_cells: [4, 4, 32] }
+    }
+}
