@@ -158,7 +158,53 @@ pub fn columns(d: &Diagnostics, dim: Dimension) -> Vec<Column> {
         c.push(Column::new("mixing", "1"));
         c.push(Column::new("entropy", "1"));
     }
+    if d.looped.is_some() {
+        c.extend(LOOP_COLUMNS.iter().map(|(n, u)| Column::new(*n, u)));
+    }
     c
+}
+
+/// The sealed loop's columns (METHOD.md 9), in the order of [`loop_values`].
+const LOOP_COLUMNS: [(&str, &str); 17] = [
+    ("dp", "dyne/cm2"),
+    ("loop_flow", "cm3/s"),
+    ("loop_flow_integral", "cm3"),
+    ("mean_loop_flow", "cm3/s"),
+    ("cycle_loop_flow", "cm3/s"),
+    ("cycle_max_loop_flow", "cm3/s"),
+    ("cycle_min_loop_flow", "cm3/s"),
+    ("cycle_pulsatility_index", "1"),
+    ("cycle_reverse_fraction", "1"),
+    ("hydraulic_power", "erg/s"),
+    ("hydraulic_work", "erg"),
+    ("cycle_hydraulic_work", "erg"),
+    ("baffle_dz_mean", "cm"),
+    ("baffle_dz_min", "cm"),
+    ("baffle_dz_max", "cm"),
+    ("baffle_force_z", "dyne"),
+    ("plane_flux_deviation", "cm3/s"),
+];
+
+fn loop_values(l: &crate::diagnostics::LoopDiagnostics) -> [f64; 17] {
+    [
+        l.dp,
+        l.flow,
+        l.flow_integral,
+        l.mean_flow,
+        l.cycle_flow,
+        l.cycle_max_flow,
+        l.cycle_min_flow,
+        l.cycle_pulsatility,
+        l.cycle_reverse_fraction,
+        l.hydraulic_power,
+        l.hydraulic_work,
+        l.cycle_hydraulic_work,
+        l.baffle_dz_mean,
+        l.baffle_dz_min,
+        l.baffle_dz_max,
+        l.baffle_force_z,
+        l.plane_flux_deviation,
+    ]
 }
 
 /// The values of one row, in the order of [`columns`].
@@ -188,6 +234,9 @@ pub fn values(d: &Diagnostics) -> Vec<f64> {
     if d.mixing.is_some() || d.entropy.is_some() {
         v.push(d.mixing.unwrap_or(f64::NAN));
         v.push(d.entropy.unwrap_or(f64::NAN));
+    }
+    if let Some(l) = &d.looped {
+        v.extend(loop_values(l));
     }
     v
 }
