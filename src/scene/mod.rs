@@ -507,8 +507,14 @@ impl Scene {
         Some(b.z_b.unwrap_or((self.lz - t.length) / 2.0 + t.length / 16.0))
     }
 
-    /// The same scene on a grid `factor` times finer (or coarser): grid, tube
-    /// points (M1, M2 - 1) and dt scaled with h, the box and the physics kept.
+    /// The same scene on a grid `factor` times finer (or coarser): Nx scaled,
+    /// Ny and Nz the box over the new spacing (so h stays one spacing), tube
+    /// points (M1, M2 - 1) scaled, the box and the physics kept. dt follows
+    /// the stability law measured for the tube (docs/stability.md: bending
+    /// sets the limit, dt_max ~ sqrt(h D^4) ~ h^2.5 at fixed D/h): finer grids
+    /// take dt / factor^2.5, coarser ones dt / factor (accuracy, not stability,
+    /// bounds those). A factor whose grid cannot hold the scene's structure is
+    /// refused with the reason and the smallest factor that works.
     pub fn refined(&self, factor: f64) -> Result<Scene, Error> {
         if !(factor.is_finite() && factor > 0.0) {
             return Err(Error::invalid("refinement factor", factor, "a finite number > 0"));
@@ -516,16 +522,44 @@ impl Scene {
         let scale = |n: usize| ((n as f64) * factor).round().max(1.0) as usize;
         let mut s = self.clone();
         s.nx = scale(self.nx);
-        s.ny = scale(self.ny);
-        s.nz = if self.nz == 1 { 1 } else { scale(self.nz) };
+        let h = s.lx / s.nx as f64;
+        let cells = |len: f64, key: &str| -> Result<usize, Error> {
+            let n = (len / h).round();
+            if (n * h - len).abs() > 1e-9 * len || n < 1.0 {
+                return Err(Error::invalid(
+                    "refinement factor",
+                    factor,
+                    format!("a factor whose spacing Lx/Nx = {h} cm divides {key} = {len} cm (Nx = {})", s.nx),
+                ));
+            }
+            Ok(n as usize)
+        };
+        s.ny = cells(s.ly, "Ly")?;
         if self.nz == 1 {
-            s.lz = s.lx / s.nx as f64;
+            s.lz = h;
+        } else {
+            s.nz = cells(s.lz, "Lz")?;
         }
         if let (Some(t), Some(t0)) = (s.parts.tube.as_mut(), self.tube()) {
-            t.m1 = scale(t0.m1);
-            t.m2 = scale(t0.m2 - 1) + 1;
+            t.m1 = scale(t0.m1).max(3);
+            t.m2 = scale(t0.m2 - 1).max(2) + 1;
+            // the wall's delta support (2h) must stay inside the box
+            let max_h = (self.lx.min(self.ly) / 2.0 - t0.radius) / 2.0;
+            if h >= max_h {
+                let smallest = (self.lx / max_h).floor() as usize + 1;
+                return Err(Error::invalid(
+                    "refinement factor",
+                    factor,
+                    format!(
+                        ">= {:.4} on scene {}: h = {h} cm is too coarse for the tube (R = {} needs R < Lx/2 - 2h, so Nx >= {smallest})",
+                        smallest as f64 / self.nx as f64,
+                        self.name,
+                        t0.radius
+                    ),
+                ));
+            }
         }
-        s.dt = self.dt / factor;
+        s.dt = self.dt / if factor > 1.0 { factor.powf(2.5) } else { factor };
         s.h = None;
         s.validate()?;
         Ok(s)

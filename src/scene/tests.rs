@@ -137,7 +137,30 @@ fn aliases_and_grid_changes_are_taken() {
     assert_eq!((g.nx, g.spacing()), (32, 0.125));
     let r = Scene::fast().refined(2.0).unwrap();
     let t = r.tube().unwrap();
-    assert_eq!((r.nx, r.nz, t.m1, t.m2, r.dt), (32, 256, 80, 129, 0.002));
+    assert_eq!((r.nx, r.nz, t.m1, t.m2), (32, 256, 80, 129));
+    // dt by the bending law h^2.5 when finer, by h when coarser
+    assert!((r.dt - 0.004 / 2f64.powf(2.5)).abs() < 1e-15, "{}", r.dt);
+    assert!((Scene::paper().refined(0.5).unwrap().dt - 0.002).abs() < 1e-15);
+}
+
+#[test]
+fn every_refinement_factor_builds_or_says_why_not() {
+    // 0.3 used to fail on Lz/Nz (Nz rounded on its own), 0.25 on R
+    let p = Scene::paper().refined(0.3).unwrap();
+    assert_eq!((p.nx, p.ny, p.nz), (10, 10, 80));
+    assert!((p.spacing() - 0.4).abs() < 1e-15);
+    let e = Scene::fast().refined(0.25).unwrap_err().to_string();
+    assert!(e.contains("too coarse") && e.contains(">= 0.4375"), "{e}");
+    Scene::fast().refined(0.4375).unwrap();
+    for k in 0..=60 {
+        let f = 0.25 + 3.75 * k as f64 / 60.0;
+        for name in ["paper", "fast", "paper_loop", "circle"] {
+            match Scene::builtin(name).unwrap().refined(f) {
+                Ok(s) => s.validate().unwrap(),
+                Err(e) => assert!(e.to_string().contains("too coarse") || e.to_string().contains("memory"), "{name} x {f}: {e}"),
+            }
+        }
+    }
 }
 
 #[test]
