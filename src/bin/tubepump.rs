@@ -62,6 +62,11 @@ pub struct Changes {
     /// fast into paper's resolution.
     #[arg(long, value_name = "FACTOR")]
     pub refine: Option<f64>,
+    /// The scene file is in the independent reference implementation's format
+    /// (every key of every part, as in tests/data/golden*.json): keys of parts
+    /// the scene does not have are dropped instead of refused.
+    #[arg(long)]
+    pub reference: bool,
 }
 
 impl Changes {
@@ -75,6 +80,9 @@ impl Changes {
         if let Some(f) = self.refine {
             v.push("--refine".into());
             v.push(f.to_string());
+        }
+        if self.reference {
+            v.push("--reference".into());
         }
         v
     }
@@ -92,7 +100,19 @@ pub fn parse_key_value(s: &str) -> Result<(String, String), String> {
 /// grid's Nx, Ny, Nz can change at once), then `--refine`; an error names the
 /// option.
 pub fn load_scene(name: &str, changes: &Changes) -> Result<Scene, String> {
-    let mut scene = Scene::load(name).map_err(|e| e.to_string())?;
+    let loaded = if changes.reference && !Scene::BUILTIN.contains(&name) {
+        std::fs::read_to_string(name)
+            .map_err(|e| tubepump::Error::invalid("scene", name, format!("a readable JSON scene file ({e})")))
+            .and_then(|text| Scene::from_reference_json(&text))
+    } else {
+        Scene::load(name)
+    };
+    let mut scene = loaded.map_err(|e| match e {
+        tubepump::Error::UnknownKey { .. } if !changes.reference => {
+            format!("{e} (a scene in the reference implementation's format, with every key of every part: add --reference)")
+        }
+        e => e.to_string(),
+    })?;
     scene.set_many(&changes.set).map_err(|e| {
         // quote the pair the error is about, when it names one
         let named = match &e {
