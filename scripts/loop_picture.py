@@ -5,6 +5,7 @@
     target/release/tubepump scene paper_loop > SCENE.json
     .venv/bin/python scripts/loop_picture.py STATE.json docs/loop/paper_loop_f4_dp0.csv SCENE.json docs/loop/
 
+(The CSV in docs/loop/ keeps every 5th row of the run's: `awk 'NR == 1 || NR % 5 == 2'`.)
 Writes loop_geometry.png (the tube and the baffle in the x-z plane through the
 axis, with u_z and the in-plane velocity of the saved state) and loop_flow.png
 (Q_loop, its cycle means, and the station fluxes' cycle means against time).
@@ -75,7 +76,7 @@ def main(state_path, csv_path, scene_path, out_dir):
     ax.plot(d["t"][change], d["cycle_loop_flow"][change], "o", color="tab:red", ms=4, label="Q_loop, cycle means")
     stations = [k for k in d if k.startswith("cycle_mean_flux_")]
     for k in stations:
-        ax.plot(d["t"][change], d[k][change], "-", lw=0.8, label=f"lumen flux at z = {k.split('_')[-1]}, cycle means")
+        ax.plot(d["t"][change], d[k][change], "-", lw=0.8, label=f"lumen flux at z = {k.split('_')[-1].lstrip('z')} cm, cycle means")
     ax.axhline(0, color="k", lw=0.5)
     ax.set_ylim(np.percentile(d["loop_flow"], 1) * 1.1, np.percentile(d["loop_flow"], 99) * 1.1)
     ax.set_xlabel("t [s]")

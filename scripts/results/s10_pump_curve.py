@@ -1,0 +1,234 @@
+"""Pump curves (issue 11, item 1; METHOD.md 9): the cycle-mean loop flow
+Q_loop against the pressure head dp at fixed (f, a, d), through the FMU, on Dask.
+
+    .venv/bin/python scripts/results/s10_pump_curve.py [--scene paper_loop] [--workers 2]
+    .venv/bin/python scripts/results/s10_pump_curve.py --report-only
+
+Each point is one TubePump instance from rest with constant inputs (frequency,
+pressure_head), stepped at the scene's dt (comm step = dt, so every substep's
+outputs are seen and the integrals are the FMU's own right-endpoint rule), for
+`t_end` seconds. Per complete forcing cycle it keeps the mean loop flow, the
+mean lumen flux at the five stations, the pumping work and hydraulic work of
+the cycle and the baffle's mean/min/max z-displacement. A curve point is the
+mean of the cycle means over the window of late cycles (the last `window`
+seconds), with their spread (max - min) over that window; beside it the same
+mean over the window's second half, to show whether a longer window would move
+it. Points at kappa_bf and kappa_bf/2 (dp = 0 and one positive head) show
+whether the curve is the rigid-wall answer.
+
+Writes docs/results/pump_curve/{points/*.json, pump_curve.csv, pump_curve.png,
+pump_curve.md}.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import common  # noqa: E402
+
+STUDY = "pump_curve"
+FREQUENCIES = [1.2, 2.45, 4.0]
+HEADS = [-40.0, -20.0, 0.0, 10.0, 20.0, 40.0, 60.0]
+KAPPA_BF = 4e5
+# half the baffle stiffness, at these heads, for the rigid-wall check
+SOFT_HEADS = [0.0, 20.0]
+OUT = ["loop_flow", "cycle_loop_flow", "flux_1", "flux_2", "flux_3", "flux_4", "flux_5",
+       "pump_power", "hydraulic_power", "baffle_displacement", "baffle_displacement_min",
+       "baffle_displacement_max", "cfl"]
+
+
+def t_end_for(f):
+    # at least 6 s and 9 cycles; the window is the last 2 s but at least 3 cycles
+    return max(6.0, 9.0 / f)
+
+
+def window_for(f):
+    return max(2.0, 3.0 / f)
+
+
+def curve_task(scene, frequency, dp, kappa_bf, t_end, amplitude=0.64, duty=0.5):
+    """One point: per-cycle means of the loop's quantities (see the module doc)."""
+    from fmpy.fmi1 import FMICallException
+
+    pump = common.Pump()
+    params = {"scene": scene, "threads": 1}
+    if kappa_bf != KAPPA_BF:
+        params["kappa_bf"] = kappa_bf
+    wall0 = time.perf_counter()
+    r = {"scene": scene, "frequency": frequency, "amplitude": amplitude, "duty": duty, "dp": dp,
+         "kappa_bf": kappa_bf, "t_end": t_end, "cycles": [], "finished": False}
+    try:
+        pump.initialize(**params)
+        pump.set(frequency=frequency, amplitude=amplitude, duty=duty, pressure_head=dp)
+        dt = pump.get("substep_max")
+        vr = [pump.var[n].valueReference for n in OUT]
+        cyc_vr = [pump.var["cycles"].valueReference]
+        n = int(round(t_end / dt))
+        acc = None
+        t0, cyc0 = 0.0, 0
+        for i in range(n):
+            pump.step(dt)
+            o = dict(zip(OUT, pump.fmu.getReal(vr)))
+            cycles = pump.fmu.getInteger(cyc_vr)[0]
+            if acc is None:
+                acc = {k: 0.0 for k in ("loop_flow", "flux_1", "flux_2", "flux_3", "flux_4", "flux_5",
+                                        "pump_power", "hydraulic_power", "baffle_displacement")}
+                lo, hi = math.inf, -math.inf
+            for k in acc:
+                acc[k] += dt * o[k]
+            lo = min(lo, o["baffle_displacement_min"])
+            hi = max(hi, o["baffle_displacement_max"])
+            if cycles > cyc0:
+                span = pump.t - t0
+                c = {"t0": t0, "t1": pump.t, "Q_loop": acc["loop_flow"] / span,
+                     "Q_loop_fmu": o["cycle_loop_flow"],
+                     "flux": [acc[f"flux_{q}"] / span for q in range(1, 6)],
+                     "pump_work": acc["pump_power"], "hydraulic_work": acc["hydraulic_power"],
+                     "baffle_dz_mean": acc["baffle_displacement"] / span, "baffle_dz_min": lo, "baffle_dz_max": hi}
+                r["cycles"].append(c)
+                acc = None
+                t0, cyc0 = pump.t, cycles
+        r["finished"] = True
+    except FMICallException as e:
+        r["error"] = f"status {e.status} at t = {pump.t:.4f} s"
+        r["messages"] = [m for m in pump.messages if m[0] >= 1][-5:]
+    finally:
+        r["wall_s"] = time.perf_counter() - wall0
+        r["t_reached"] = pump.t
+        pump.free()
+    return r
+
+
+def key(f, dp, kappa_bf):
+    return f"f{f:g}_dp{dp:g}_kbf{kappa_bf:g}"
+
+
+def points(scene):
+    pts = {}
+    for f in FREQUENCIES:
+        for dp in HEADS:
+            pts[key(f, dp, KAPPA_BF)] = dict(scene=scene, frequency=f, dp=dp, kappa_bf=KAPPA_BF, t_end=t_end_for(f))
+        for dp in SOFT_HEADS:
+            pts[key(f, dp, KAPPA_BF / 2)] = dict(scene=scene, frequency=f, dp=dp, kappa_bf=KAPPA_BF / 2,
+                                                 t_end=t_end_for(f))
+    return pts
+
+
+def summarise(r):
+    """The curve point of one run: window means and spreads."""
+    import numpy as np
+
+    cyc = [c for c in r["cycles"] if c["t1"] > r["t_reached"] - window_for(r["frequency"]) + 1e-9]
+    if not r["finished"] or len(cyc) < 2:
+        return None
+    q = np.array([c["Q_loop"] for c in cyc])
+    half = q[len(q) // 2:]
+    flux = np.array([c["flux"] for c in cyc]).mean(axis=0)
+    pw = np.mean([c["pump_work"] for c in cyc])
+    hw = np.mean([c["hydraulic_work"] for c in cyc])
+    return {
+        "f": r["frequency"], "dp": r["dp"], "kappa_bf": r["kappa_bf"], "t_end": r["t_reached"],
+        "window": [cyc[0]["t0"], cyc[-1]["t1"]], "n_cycles": len(cyc),
+        "Q": float(q.mean()), "spread": float(q.max() - q.min()), "Q_second_half": float(half.mean()),
+        "leak": [float(v - q.mean()) for v in flux],
+        "baffle_dz_mean": float(np.mean([c["baffle_dz_mean"] for c in cyc])),
+        "baffle_dz_min": float(min(c["baffle_dz_min"] for c in cyc)),
+        "baffle_dz_max": float(max(c["baffle_dz_max"] for c in cyc)),
+        "hydraulic_power": float(hw * r["frequency"]), "pump_power": float(pw * r["frequency"]),
+        "efficiency": float(hw / pw) if pw > 0 else float("nan"),
+        "wall_s": r["wall_s"],
+    }
+
+
+def zero_crossing(x, y):
+    """The x where the piecewise-linear y(x) first crosses 0 going down (None if it does not)."""
+    for i in range(len(x) - 1):
+        if y[i] >= 0 > y[i + 1] or y[i] > 0 >= y[i + 1]:
+            return x[i] + (x[i + 1] - x[i]) * y[i] / (y[i] - y[i + 1])
+    return None
+
+
+def report(results, scene):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = common.RESULTS / STUDY
+    rows = [s for s in (summarise(r) for r in results.values()) if s]
+    rows.sort(key=lambda s: (s["f"], s["kappa_bf"], s["dp"]))
+    header = ["f [Hz]", "kappa_bf", "dp [dyne/cm2]", "t_end [s]", "window [s]", "cycles", "Q_loop [cm3/s]",
+              "spread", "2nd half", "leak z=12..20 [cm3/s]", "baffle dz mean/min/max [cm]", "hydraulic power [erg/s]",
+              "pump power [erg/s]", "efficiency"]
+    table = []
+    for s in rows:
+        table.append([s["f"], s["kappa_bf"], s["dp"], f"{s['t_end']:.2f}", f"{s['window'][0]:.2f}-{s['window'][1]:.2f}",
+                      s["n_cycles"], s["Q"], s["spread"], s["Q_second_half"],
+                      " / ".join(f"{v:+.3f}" for v in s["leak"]),
+                      f"{s['baffle_dz_mean']:.1e} / {s['baffle_dz_min']:.1e} / {s['baffle_dz_max']:.1e}",
+                      s["hydraulic_power"], s["pump_power"], s["efficiency"]])
+    common.write_csv(out / "pump_curve.csv", header, table)
+    # the curves' summary: free flow, shut-off head, largest hydraulic power
+    summary = []
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for f in sorted({s["f"] for s in rows}):
+        c = [s for s in rows if s["f"] == f and s["kappa_bf"] == KAPPA_BF]
+        if not c:
+            continue
+        dps = [s["dp"] for s in c]
+        qs = [s["Q"] for s in c]
+        ax.errorbar(dps, qs, yerr=[s["spread"] / 2 for s in c], marker="o", capsize=3, label=f"f = {f:g} Hz")
+        soft = [s for s in rows if s["f"] == f and s["kappa_bf"] != KAPPA_BF]
+        if soft:
+            ax.plot([s["dp"] for s in soft], [s["Q"] for s in soft], "x", color=ax.lines[-1].get_color(), ms=8)
+        free = next((s for s in c if s["dp"] == 0), None)
+        shut = zero_crossing(dps, qs)
+        best = max(c, key=lambda s: s["hydraulic_power"])
+        rigid = []
+        for s in soft:
+            stiff = next((x for x in c if x["dp"] == s["dp"]), None)
+            if stiff:
+                d = s["Q"] - stiff["Q"]
+                rigid.append(f"dp {s['dp']:g}: {d:+.3f} ({'within' if abs(d) <= max(stiff['spread'], 0.05 * abs(stiff['Q'])) else 'beyond'} spread/5%)")
+        summary.append([f, free["Q"] if free else float("nan"), free["spread"] if free else float("nan"),
+                        shut if shut is not None else "beyond the heads run",
+                        best["hydraulic_power"], best["dp"], best["efficiency"], "; ".join(rigid)])
+    ax.axhline(0, color="k", lw=0.5)
+    ax.axvline(0, color="k", lw=0.5)
+    ax.set_xlabel("pressure head dp [dyne/cm^2]")
+    ax.set_ylabel("cycle-mean loop flow Q_loop [cm^3/s]")
+    ax.set_title(f"{scene}: pump curves, a = 0.64 cm, d = 0.5 (bars: spread over the window; x: kappa_bf/2)", fontsize=9)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "pump_curve.png", dpi=130)
+    sheader = ["f [Hz]", "free flow [cm3/s]", "its spread", "shut-off head [dyne/cm2]", "largest hydraulic power [erg/s]",
+               "at dp", "its efficiency", "kappa_bf/2 minus kappa_bf"]
+    md = ["Curve summary (kappa_bf = 4e5):", "", common.md_table(sheader, summary), "",
+          "Every point:", "", common.md_table(header, table)]
+    (out / "pump_curve.md").write_text("\n".join(md) + "\n")
+    print("\n".join(md))
+
+
+def main():
+    ap = common.cli(__doc__.splitlines()[0])
+    ap.add_argument("--scene", default="paper_loop")
+    ap.add_argument("--only-f", type=float, default=None, help="run only this frequency's points")
+    a = ap.parse_args()
+    pts = points(a.scene)
+    if a.only_f is not None:
+        pts = {k: v for k, v in pts.items() if v["frequency"] == a.only_f}
+    if a.report_only:
+        results = common.load_points(STUDY)
+    else:
+        # the longest first
+        pts = dict(sorted(pts.items(), key=lambda kv: -kv[1]["t_end"]))
+        results = common.sweep(STUDY, pts, curve_task, scheduler=a.scheduler, n_workers=a.workers, force=a.force)
+    report(results, a.scene)
+
+
+if __name__ == "__main__":
+    main()
