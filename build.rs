@@ -1,6 +1,7 @@
 //! Reads `modelDescription/modelDescription.xml`, the single source of truth for
-//! the FMU's variables, checks it, and generates the Rust variable table
-//! (`$OUT_DIR/model_description.rs`, included by `src/model.rs`).
+//! the FMU's variables, checks it, and generates the Rust variable table and the
+//! binding of every variable to the model (`$OUT_DIR/model_description.rs`,
+//! included by `src/model.rs`).
 
 #[path = "src/fmi/description.rs"]
 mod description;
@@ -158,5 +159,148 @@ fn generate(md: &description::ModelDescription) -> Result<String, String> {
         writeln!(s, "    }},").unwrap();
     }
     writeln!(s, "];").unwrap();
+    generate_binding(md, &mut s)?;
     Ok(s)
+}
+
+/// Rust keywords a variable name must not be (it becomes a field or a method).
+const KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern", "false", "fn", "for",
+    "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static",
+    "struct", "super", "trait", "true", "type", "unsafe", "use", "where", "while", "yield",
+];
+
+/// `net_flow` -> `net_flow`, `Nx` -> `nx`: the field or method that binds a variable.
+fn snake(name: &str) -> Result<String, String> {
+    let id = name.to_ascii_lowercase();
+    let ok = id.chars().next().is_some_and(|c| c.is_ascii_lowercase() || c == '_')
+        && id.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+        && !KEYWORDS.contains(&id.as_str());
+    if ok {
+        Ok(id)
+    } else {
+        Err(format!("variable `{name}` does not give a Rust identifier ({id})"))
+    }
+}
+
+fn rust_type(ty: &str) -> &'static str {
+    match ty {
+        "Real" => "f64",
+        "Integer" => "i32",
+        "Boolean" => "bool",
+        _ => "String",
+    }
+}
+
+/// The binding of the variables to the model, from the XML (issue 9, item 12):
+/// - `Values`: a field per settable variable (inputs, parameters), its start value
+///   from the XML, `get` and `store` by `Var`, and `SETTABLE` (the slot of each);
+/// - `Outputs`: a trait with one method per output and calculated parameter, which
+///   the model implements, and `output` that reads any of them by `Var`.
+///
+/// A variable added to the XML is then bound or the crate does not compile.
+fn generate_binding(md: &description::ModelDescription, s: &mut String) -> Result<(), String> {
+    let vars = &md.model_variables.variables;
+    let mut settable = Vec::new();
+    let mut computed = Vec::new();
+    let mut names = std::collections::HashSet::new();
+    for v in vars {
+        let (ty, a) = v.type_of()?;
+        let id = snake(&v.name)?;
+        if !names.insert(id.clone()) {
+            return Err(format!("two variables map to the Rust name {id}"));
+        }
+        match v.causality.as_str() {
+            "input" | "parameter" => {
+                let start = a.start.as_ref().ok_or_else(|| format!("`{}` is settable: it needs a start value", v.name))?;
+                settable.push((v, ty, id, start.trim().to_string()));
+            }
+            "output" | "calculatedParameter" | "local" => computed.push((v, ty, id)),
+            c => return Err(format!("`{}`: causality {c} cannot be bound", v.name)),
+        }
+    }
+    if settable.len() > 64 {
+        return Err(format!("{} settable variables: `UserSet` holds at most 64", settable.len()));
+    }
+
+    writeln!(s, "use crate::fmi::Value;").unwrap();
+    writeln!(s, "/// The settable variables (inputs and parameters) of the XML, one field each.").unwrap();
+    writeln!(s, "#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]").unwrap();
+    writeln!(s, "pub struct Values {{").unwrap();
+    for (v, ty, id, _) in &settable {
+        let unit = v.type_of()?.1.unit.as_deref().map(|u| format!(" [{u}]")).unwrap_or_default();
+        writeln!(s, "    /// `{}` ({}){unit}: {}", v.name, v.causality, v.description.replace('\n', " ")).unwrap();
+        writeln!(s, "    pub {id}: {},", rust_type(ty)).unwrap();
+    }
+    writeln!(s, "}}").unwrap();
+    writeln!(s, "impl Values {{").unwrap();
+    write!(s, "    /// The settable variables; the position is the variable's slot in `UserSet`.\n    pub const SETTABLE: [Var; {}] = [", settable.len()).unwrap();
+    for (v, ..) in &settable {
+        write!(s, "Var::{}, ", camel(&v.name)).unwrap();
+    }
+    writeln!(s, "];").unwrap();
+    writeln!(s, "    /// The XML's start values.").unwrap();
+    writeln!(s, "    pub fn start() -> Values {{").unwrap();
+    writeln!(s, "        Values {{").unwrap();
+    for (_, ty, id, start) in &settable {
+        let value = match *ty {
+            "Real" => format!("{:?}", start.parse::<f64>().map_err(|e| format!("{id}: {e}"))?),
+            "Integer" => format!("{}", start.parse::<i32>().map_err(|e| format!("{id}: {e}"))?),
+            "Boolean" => format!("{}", start == "true"),
+            _ => format!("{start:?}.to_string()"),
+        };
+        writeln!(s, "            {id}: {value},").unwrap();
+    }
+    writeln!(s, "        }}").unwrap();
+    writeln!(s, "    }}").unwrap();
+    writeln!(s, "    /// The slot of a settable variable (its position in `SETTABLE`).").unwrap();
+    writeln!(s, "    pub fn slot(var: Var) -> Option<usize> {{").unwrap();
+    writeln!(s, "        match var {{").unwrap();
+    for (k, (v, ..)) in settable.iter().enumerate() {
+        writeln!(s, "            Var::{} => Some({k}),", camel(&v.name)).unwrap();
+    }
+    writeln!(s, "            _ => None,").unwrap();
+    writeln!(s, "        }}").unwrap();
+    writeln!(s, "    }}").unwrap();
+    writeln!(s, "    /// The value of a settable variable; `None` for the others.").unwrap();
+    writeln!(s, "    pub fn get(&self, var: Var) -> Option<Value> {{").unwrap();
+    writeln!(s, "        match var {{").unwrap();
+    for (v, ty, id, _) in &settable {
+        let e = if *ty == "String" { format!("self.{id}.clone()") } else { format!("self.{id}") };
+        writeln!(s, "            Var::{} => Some(Value::{ty}({e})),", camel(&v.name)).unwrap();
+    }
+    writeln!(s, "            _ => None,").unwrap();
+    writeln!(s, "        }}").unwrap();
+    writeln!(s, "    }}").unwrap();
+    writeln!(s, "    /// Stores a value of the variable's type; any other type or variable is refused.").unwrap();
+    writeln!(s, "    pub fn store(&mut self, var: Var, value: Value) -> Result<(), String> {{").unwrap();
+    writeln!(s, "        match (var, value) {{").unwrap();
+    for (v, ty, id, _) in &settable {
+        writeln!(s, "            (Var::{}, Value::{ty}(x)) => self.{id} = x,", camel(&v.name)).unwrap();
+    }
+    writeln!(s, "            (var, value) if Values::slot(var).is_some() => return Err(format!(\"`{{}}` takes a {{}} value, not {{value}}\", var.info().name, var.info().ty.name())),").unwrap();
+    writeln!(s, "            (var, _) => return Err(format!(\"`{{}}` cannot be set\", var.info().name)),").unwrap();
+    writeln!(s, "        }}").unwrap();
+    writeln!(s, "        Ok(())").unwrap();
+    writeln!(s, "    }}").unwrap();
+    writeln!(s, "}}").unwrap();
+
+    writeln!(s, "/// What the model computes: one method per output and calculated parameter of the XML.").unwrap();
+    writeln!(s, "pub trait Outputs {{").unwrap();
+    for (v, ty, id) in &computed {
+        let unit = v.type_of()?.1.unit.as_deref().map(|u| format!(" [{u}]")).unwrap_or_default();
+        writeln!(s, "    /// `{}` ({}){unit}: {}", v.name, v.causality, v.description.replace('\n', " ")).unwrap();
+        writeln!(s, "    fn {id}(&self) -> {};", rust_type(ty)).unwrap();
+    }
+    writeln!(s, "}}").unwrap();
+    writeln!(s, "/// The value of an output or calculated parameter; `None` for the others.").unwrap();
+    writeln!(s, "pub fn output<O: Outputs + ?Sized>(o: &O, var: Var) -> Option<Value> {{").unwrap();
+    writeln!(s, "    match var {{").unwrap();
+    for (v, ty, id) in &computed {
+        writeln!(s, "        Var::{} => Some(Value::{ty}(o.{id}())),", camel(&v.name)).unwrap();
+    }
+    writeln!(s, "        _ => None,").unwrap();
+    writeln!(s, "    }}").unwrap();
+    writeln!(s, "}}").unwrap();
+    Ok(())
 }

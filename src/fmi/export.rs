@@ -79,45 +79,26 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     unsafe { i::reset::<M>(c) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
-    unsafe { i::get_real::<M>(c, vr, nvr, value) }
+/// fmi2GetXxx and fmi2SetXxx of one type: both forward to the one generic path
+/// (`instance::get` / `instance::set`), the type given by its `CType`.
+macro_rules! get_set {
+    ($get:ident, $set:ident, $ty:ident, $c:ty) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $c) -> fmi2Status {
+            unsafe { i::get::<M, i::$ty>(c, vr, nvr, value) }
+        }
+
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $c) -> fmi2Status {
+            unsafe { i::set::<M, i::$ty>(c, vr, nvr, value) }
+        }
+    };
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    unsafe { i::get_integer::<M>(c, vr, nvr, value) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
-    unsafe { i::get_boolean::<M>(c, vr, nvr, value) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
-    unsafe { i::get_string::<M>(c, vr, nvr, value) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    unsafe { i::set_real::<M>(c, vr, nvr, value) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
-    unsafe { i::set_integer::<M>(c, vr, nvr, value) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    unsafe { i::set_boolean::<M>(c, vr, nvr, value) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
-    unsafe { i::set_string::<M>(c, vr, nvr, value) }
-}
+get_set!(fmi2GetReal, fmi2SetReal, Real, fmi2Real);
+get_set!(fmi2GetInteger, fmi2SetInteger, Integer, fmi2Integer);
+get_set!(fmi2GetBoolean, fmi2SetBoolean, Boolean, fmi2Boolean);
+get_set!(fmi2GetString, fmi2SetString, Text, fmi2String);
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {

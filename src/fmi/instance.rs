@@ -14,6 +14,7 @@ use fmi_sys::fmi2::*;
 
 use super::logger::Logger;
 use super::variables::{Causality, VarType, Variability};
+use super::text::num;
 use super::{uri, FmiModel, ModelError, Phase, Status, Value};
 
 /// The states of the co-simulation state machine. `stepInProgress` and
@@ -138,7 +139,18 @@ pub struct FmuState<S> {
 }
 
 const STATE_MAGIC: &[u8; 8] = b"FMI2STAT";
-const STATE_FORMAT: u32 = 1;
+/// Format 2: format 1 with the payload's length and a checksum in the header.
+const STATE_FORMAT: u32 = 2;
+
+/// The serialized form (docs/fmu.md): magic, format (u32 LE), guid (u8 length +
+/// bytes), state machine state (u8), last successful time (f64 LE), payload length
+/// (u64 LE), FNV-1a-64 checksum (u64 LE) of every byte before it and of the
+/// payload, then the payload (the model's snapshot). Nothing may follow.
+struct Header<'a> {
+    mode_byte: u8,
+    last_successful_time: f64,
+    payload: &'a [u8],
+}
 
 impl<S> FmuState<S> {
     fn serialized<M: FmiModel<Snapshot = S>>(&mut self) -> &[u8] {
@@ -151,33 +163,74 @@ impl<S> FmuState<S> {
             b.extend_from_slice(M::GUID.as_bytes());
             b.push(self.mode.to_byte());
             b.extend_from_slice(&self.last_successful_time.to_le_bytes());
+            b.extend_from_slice(&(model.len() as u64).to_le_bytes());
+            let sum = super::checksum::fnv1a64(&[&b, &model]);
+            b.extend_from_slice(&sum.to_le_bytes());
             b.extend_from_slice(&model);
             self.bytes = Some(b);
         }
         self.bytes.as_deref().unwrap()
     }
 
-    fn from_bytes<M: FmiModel<Snapshot = S>>(b: &[u8]) -> Result<FmuState<S>, String> {
+    /// Reads the header and checks the length and the checksum.
+    fn header<M: FmiModel>(b: &[u8]) -> Result<Header<'_>, String> {
         let bad = |what: &str| format!("not a serialized state of this FMU ({what})");
         let rest = b.strip_prefix(STATE_MAGIC.as_slice()).ok_or_else(|| bad("no header"))?;
-        let format = u32::from_le_bytes(rest.get(..4).ok_or_else(|| bad("too short"))?.try_into().unwrap());
+        let short = || bad(&format!("too short: {} bytes", b.len()));
+        let format = u32::from_le_bytes(rest.get(..4).ok_or_else(short)?.try_into().unwrap());
         if format != STATE_FORMAT {
             return Err(format!("serialized state format {format}; this FMU reads format {STATE_FORMAT}"));
         }
-        let n = *rest.get(4).ok_or_else(|| bad("too short"))? as usize;
-        let guid = rest.get(5..5 + n).ok_or_else(|| bad("too short"))?;
+        let n = *rest.get(4).ok_or_else(short)? as usize;
+        let guid = rest.get(5..5 + n).ok_or_else(short)?;
         if guid != M::GUID.as_bytes() {
             return Err(format!(
                 "the state was serialized by an FMU with guid {}; this FMU's guid is {}",
-                String::from_utf8_lossy(guid),
+                super::text::short(&String::from_utf8_lossy(guid)),
                 M::GUID
             ));
         }
         let rest = &rest[5 + n..];
-        let mode = Mode::from_byte(*rest.first().ok_or_else(|| bad("too short"))?).ok_or_else(|| bad("bad state"))?;
-        let lst = f64::from_le_bytes(rest.get(1..9).ok_or_else(|| bad("too short"))?.try_into().unwrap());
-        let model = M::snapshot_from_bytes(&rest[9..])?;
-        Ok(FmuState { mode, last_successful_time: lst, model, bytes: Some(b.to_vec()) })
+        let fixed = rest.get(..25).ok_or_else(short)?;
+        let mode_byte = fixed[0];
+        let last_successful_time = f64::from_le_bytes(fixed[1..9].try_into().unwrap());
+        let length = u64::from_le_bytes(fixed[9..17].try_into().unwrap());
+        let sum = u64::from_le_bytes(fixed[17..25].try_into().unwrap());
+        let payload = &rest[25..];
+        if length != payload.len() as u64 {
+            return Err(format!(
+                "the serialized state's header says {length} bytes of payload but {} follow (a state must be passed whole, nothing after it)",
+                payload.len()
+            ));
+        }
+        let covered = b.len() - payload.len() - 8;
+        if super::checksum::fnv1a64(&[&b[..covered], payload]) != sum {
+            return Err("the serialized state is damaged: its checksum does not match".into());
+        }
+        Ok(Header { mode_byte, last_successful_time, payload })
+    }
+
+    fn from_bytes<M: FmiModel<Snapshot = S>>(b: &[u8]) -> Result<FmuState<S>, String> {
+        let h = Self::header::<M>(b)?;
+        let mode = match Mode::from_byte(h.mode_byte) {
+            Some(Mode::Fatal) => return Err("the serialized state is of an instance in the fatal state: it cannot be restored".into()),
+            Some(m) => m,
+            None => return Err(format!("the serialized state's state machine state {} is none of FMI 2.0's", h.mode_byte)),
+        };
+        if !h.last_successful_time.is_finite() {
+            return Err(format!("the serialized state's last successful time is {}: allowed a finite number", num(h.last_successful_time)));
+        }
+        let model = M::snapshot_from_bytes(h.payload)?;
+        Ok(FmuState { mode, last_successful_time: h.last_successful_time, model, bytes: Some(b.to_vec()) })
+    }
+}
+
+/// Where a state machine state stands for the model: before the end of
+/// initialization (fixed parameters may change) or after.
+fn phase_of(mode: Mode) -> Phase {
+    match mode {
+        Mode::Instantiated | Mode::InitializationMode => Phase::Setup,
+        _ => Phase::Running,
     }
 }
 
@@ -212,6 +265,7 @@ unsafe fn entry<M: FmiModel>(
                 Status::Fatal,
                 &format!("{fname}: this instance had a fatal error before; only fmi2FreeInstance may be called"),
             );
+            inst.logger.call(|| format!("{fname} -> fmi2Fatal (refused in state fatal)"));
             return Status::Fatal;
         }
         if inst.mode.bit() & mask == 0 {
@@ -220,6 +274,8 @@ unsafe fn entry<M: FmiModel>(
                 inst.mode.name(),
                 mask_names(mask)
             ));
+            // logCalls lists every call, the refused ones too
+            inst.logger.call(|| format!("{fname} -> fmi2Error (refused in state {})", inst.mode.name()));
             return Status::Error;
         }
         let status = body(inst);
@@ -250,12 +306,24 @@ fn report(logger: &Logger, fname: &str, e: ModelError) -> Status {
     e.status
 }
 
-unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
+/// A C string argument, or why it is not one ("NULL", "not valid UTF-8 ...").
+unsafe fn c_text<'a>(p: *const c_char) -> Result<&'a str, String> {
     if p.is_null() {
-        None
-    } else {
-        unsafe { CStr::from_ptr(p) }.to_str().ok()
+        return Err("NULL".into());
     }
+    let bytes = unsafe { CStr::from_ptr(p) }.to_bytes();
+    std::str::from_utf8(bytes).map_err(|e| {
+        format!(
+            "not valid UTF-8 (byte {} of {}: {})",
+            e.valid_up_to(),
+            bytes.len(),
+            super::text::short(&String::from_utf8_lossy(bytes))
+        )
+    })
+}
+
+unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
+    unsafe { c_text(p) }.ok()
 }
 
 // ---------------------------------------------------------------------------
@@ -288,18 +356,28 @@ pub unsafe fn instantiate<M: FmiModel>(
             return std::ptr::null_mut();
         }
         let f = unsafe { &*functions };
-        let name = unsafe { c_str(instance_name) }.unwrap_or("");
-        let logger = Logger::new(
-            f.logger,
-            f.componentEnvironment,
-            if name.is_empty() { M::MODEL_IDENTIFIER } else { name },
-            M::LOG_CATEGORIES,
-            logging_on != 0,
-        );
-        if name.is_empty() {
-            logger.error("fmi2Instantiate: instanceName must be a non-empty string");
-            return std::ptr::null_mut();
-        }
+        let name = unsafe { c_text(instance_name) };
+        // The logger needs a name even when the one given is refused: the bytes as
+        // they are (lossy) if it has any, else the model identifier.
+        let shown = match &name {
+            Ok(n) if !n.is_empty() => n.to_string(),
+            Err(_) if !instance_name.is_null() => {
+                String::from_utf8_lossy(unsafe { CStr::from_ptr(instance_name) }.to_bytes()).into_owned()
+            }
+            _ => M::MODEL_IDENTIFIER.to_string(),
+        };
+        let logger = Logger::new(f.logger, f.componentEnvironment, &shown, M::LOG_CATEGORIES, logging_on != 0);
+        let name = match name {
+            Ok("") => {
+                logger.error("fmi2Instantiate: instanceName is empty: it must be a non-empty string");
+                return std::ptr::null_mut();
+            }
+            Ok(n) => n,
+            Err(why) => {
+                logger.error(&format!("fmi2Instantiate: instanceName is {why}: it must be a non-empty UTF-8 string"));
+                return std::ptr::null_mut();
+            }
+        };
         if fmu_type != fmi2Type_fmi2CoSimulation {
             logger.error(&format!(
                 "fmi2Instantiate: fmuType {fmu_type} not supported: {} is a co-simulation FMU only (fmi2CoSimulation = 1)",
@@ -307,29 +385,50 @@ pub unsafe fn instantiate<M: FmiModel>(
             ));
             return std::ptr::null_mut();
         }
-        let given = unsafe { c_str(guid) }.unwrap_or("");
+        let given = match unsafe { c_text(guid) } {
+            Ok(g) => g,
+            Err(why) => {
+                logger.error(&format!("fmi2Instantiate: fmuGUID is {why}; this binary's guid is {}", M::GUID));
+                return std::ptr::null_mut();
+            }
+        };
         if given != M::GUID {
             logger.error(&format!(
-                "fmi2Instantiate: guid {given:?} does not match this binary's {} (modelDescription.xml and binary do not belong together)",
+                "fmi2Instantiate: guid {} does not match this binary's {} (modelDescription.xml and binary do not belong together)",
+                super::text::short(given),
                 M::GUID
             ));
             return std::ptr::null_mut();
         }
-        let location = unsafe { c_str(resource_location) };
+        let location = match unsafe { c_text(resource_location) } {
+            Ok(l) => Some(l),
+            Err(why) if !resource_location.is_null() => {
+                logger.status(
+                    Status::Warning,
+                    &format!("fmi2Instantiate: fmuResourceLocation is {why}; scenes in the FMU's resources cannot be read"),
+                );
+                None
+            }
+            Err(_) => None,
+        };
         let resources = location.and_then(uri::resource_path);
         if location.is_some_and(|l| !l.is_empty()) && resources.is_none() {
             logger.status(
                 Status::Warning,
                 &format!(
-                    "fmi2Instantiate: fmuResourceLocation {:?} is not a local file URI; scenes in the FMU's resources cannot be read",
-                    location.unwrap_or("")
+                    "fmi2Instantiate: fmuResourceLocation {} is not a local file URI; scenes in the FMU's resources cannot be read",
+                    super::text::short(location.unwrap_or(""))
                 ),
             );
         }
         logger.event(&format!(
-            "fmi2Instantiate: instance {name:?} of {}, resources at {:?}",
+            "fmi2Instantiate: instance {} of {}, resources at {}",
+            super::text::short(name),
             M::MODEL_IDENTIFIER,
-            resources
+            match &resources {
+                Some(p) => p.display().to_string(),
+                None => "none (no local fmuResourceLocation)".into(),
+            }
         ));
         let inst = Box::new(Instance::<M> {
             mode: Mode::Instantiated,
@@ -408,14 +507,14 @@ pub unsafe fn setup_experiment<M: FmiModel>(
     unsafe {
         entry::<M>(c, "fmi2SetupExperiment", MASK_SETUP_EXPERIMENT, |inst| {
             if !start_time.is_finite() {
-                inst.logger.error(&format!("fmi2SetupExperiment: startTime {start_time} must be a finite number"));
+                inst.logger.error(&format!("fmi2SetupExperiment: startTime {} must be a finite number", num(start_time)));
                 return Status::Error;
             }
             let stop = if stop_time_defined != 0 { Some(stop_time) } else { None };
             if let Some(s) = stop {
                 if !(s.is_finite() && s >= start_time) {
                     inst.logger.error(&format!(
-                        "fmi2SetupExperiment: stopTime {s} must be a finite number >= startTime {start_time}"
+                        "fmi2SetupExperiment: stopTime {} must be a finite number >= startTime {}", num(s), num(start_time)
                     ));
                     return Status::Error;
                 }
@@ -486,135 +585,188 @@ pub unsafe fn reset<M: FmiModel>(c: fmi2Component) -> fmi2Status {
 }
 
 // ---------------------------------------------------------------------------
-// Get and set
+// Get and set: one generic path for the four types (the Reference FMUs'
+// GET_VARIABLES / SET_VARIABLES), each type described by a `CType`.
+
+/// One of FMI 2.0's four C value types: how a value crosses the C boundary.
+pub trait CType {
+    /// fmi2Real, fmi2Integer, fmi2Boolean, fmi2String
+    type C: Copy;
+    const TYPE: VarType;
+    const GET: &'static str;
+    const SET: &'static str;
+    /// A C value as a model value; `Err` says why it is not one (a NULL string).
+    ///
+    /// # Safety
+    /// A string is NULL or a valid C string.
+    unsafe fn read(c: Self::C) -> Result<Value, String>;
+    /// A model value as a C value; strings are kept in `keep` (they must stay
+    /// valid until the next fmi2GetString).
+    fn write(v: Value, keep: &mut Vec<CString>) -> Option<Self::C>;
+}
+
+pub struct Real;
+pub struct Integer;
+pub struct Boolean;
+pub struct Text;
+
+impl CType for Real {
+    type C = fmi2Real;
+    const TYPE: VarType = VarType::Real;
+    const GET: &'static str = "fmi2GetReal";
+    const SET: &'static str = "fmi2SetReal";
+    unsafe fn read(c: fmi2Real) -> Result<Value, String> {
+        Ok(Value::Real(c))
+    }
+    fn write(v: Value, _: &mut Vec<CString>) -> Option<fmi2Real> {
+        if let Value::Real(x) = v { Some(x) } else { None }
+    }
+}
+
+impl CType for Integer {
+    type C = fmi2Integer;
+    const TYPE: VarType = VarType::Integer;
+    const GET: &'static str = "fmi2GetInteger";
+    const SET: &'static str = "fmi2SetInteger";
+    unsafe fn read(c: fmi2Integer) -> Result<Value, String> {
+        Ok(Value::Integer(c))
+    }
+    fn write(v: Value, _: &mut Vec<CString>) -> Option<fmi2Integer> {
+        if let Value::Integer(x) = v { Some(x) } else { None }
+    }
+}
+
+impl CType for Boolean {
+    type C = fmi2Boolean;
+    const TYPE: VarType = VarType::Boolean;
+    const GET: &'static str = "fmi2GetBoolean";
+    const SET: &'static str = "fmi2SetBoolean";
+    unsafe fn read(c: fmi2Boolean) -> Result<Value, String> {
+        // FMI 2.0: fmi2False is 0, anything else is true
+        Ok(Value::Boolean(c != 0))
+    }
+    fn write(v: Value, _: &mut Vec<CString>) -> Option<fmi2Boolean> {
+        if let Value::Boolean(b) = v { Some(if b { fmi2True as fmi2Boolean } else { fmi2False as fmi2Boolean }) } else { None }
+    }
+}
+
+impl CType for Text {
+    type C = fmi2String;
+    const TYPE: VarType = VarType::String;
+    const GET: &'static str = "fmi2GetString";
+    const SET: &'static str = "fmi2SetString";
+    unsafe fn read(c: fmi2String) -> Result<Value, String> {
+        unsafe { c_text(c) }.map(|s| Value::String(s.to_string()))
+    }
+    fn write(v: Value, keep: &mut Vec<CString>) -> Option<fmi2String> {
+        let Value::String(s) = v else { return None };
+        let c = CString::new(s.replace('\0', " ")).unwrap_or_default();
+        // the CString's buffer does not move when `keep` grows
+        let p = c.as_ptr();
+        keep.push(c);
+        Some(p)
+    }
+}
 
 fn find<M: FmiModel>(ty: VarType, vr: fmi2ValueReference) -> Option<usize> {
     M::variables().iter().position(|v| v.ty == ty && v.value_reference == vr)
 }
 
-/// The common part of the four getters: look every reference up, ask the model,
-/// hand each value to `put`.
-fn get_values<M: FmiModel>(
-    inst: &mut Instance<M>,
-    fname: &str,
-    ty: VarType,
-    vrs: &[fmi2ValueReference],
-    mut put: impl FnMut(&mut Instance<M>, usize, Value),
-) -> Status {
-    for (i, &vr) in vrs.iter().enumerate() {
-        let Some(index) = find::<M>(ty, vr) else {
-            inst.logger.error(&format!("{fname}: unknown value reference {vr}: no {} variable has it", ty.name()));
-            return Status::Error;
-        };
-        match inst.model.get(index, &inst.logger) {
-            Ok(v) if v.ty() == ty => put(inst, i, v),
-            Ok(v) => {
-                let name = M::variables()[index].name;
-                inst.logger.error(&format!("{fname}: internal error: `{name}` gave a {} value", v.ty().name()));
-                return Status::Error;
-            }
-            Err(e) => return report(&inst.logger, fname, e),
-        }
-    }
-    Status::Ok
-}
-
-macro_rules! null_args {
-    ($inst:expr, $fname:expr, $n:expr, $($p:ident),+) => {
-        if $n > 0 {
-            $(
-                if $p.is_null() {
-                    $inst.logger.error(&format!("{}: argument {} is NULL", $fname, stringify!($p)));
-                    return Status::Error;
-                }
-            )+
-        }
-    };
-}
-
-/// # Safety
-/// As [`entry`]; `vr` and `value` point to `nvr` elements.
-pub unsafe fn get_real<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
-    unsafe {
-        entry::<M>(c, F, MASK_GET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
-            get_values(inst, F, VarType::Real, vrs, |_, i, v| {
-                if let Value::Real(x) = v {
-                    *value.add(i) = x;
-                }
-            })
-        })
-    }
-}
-
-/// # Safety
-/// As [`get_real`].
-pub unsafe fn get_integer<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
-    unsafe {
-        entry::<M>(c, F, MASK_GET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
-            get_values(inst, F, VarType::Integer, vrs, |_, i, v| {
-                if let Value::Integer(x) = v {
-                    *value.add(i) = x;
-                }
-            })
-        })
-    }
-}
-
-/// # Safety
-/// As [`get_real`].
-pub unsafe fn get_boolean<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
-    unsafe {
-        entry::<M>(c, F, MASK_GET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
-            get_values(inst, F, VarType::Boolean, vrs, |_, i, v| {
-                if let Value::Boolean(b) = v {
-                    *value.add(i) = if b { fmi2True as fmi2Boolean } else { fmi2False as fmi2Boolean };
-                }
-            })
-        })
-    }
-}
-
-/// The strings stay valid until the next fmi2GetString on this instance (or its end).
+/// fmi2GetReal/Integer/Boolean/String: every reference looked up, every value
+/// asked of the model; the caller's array is written only when all succeeded.
+/// Strings stay valid until the next fmi2GetString on this instance (or its end).
 ///
 /// # Safety
-/// As [`get_real`].
-pub unsafe fn get_string<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
-    const F: &str = "fmi2GetString";
+/// As [`entry`]; `vr` and `value` point to `nvr` elements.
+pub unsafe fn get<M: FmiModel, T: CType>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T::C,
+) -> fmi2Status {
+    let fname = T::GET;
     unsafe {
-        entry::<M>(c, F, MASK_GET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
-            let mut strings = Vec::with_capacity(nvr);
-            let status = get_values(inst, F, VarType::String, vrs, |_, _, v| {
-                if let Value::String(s) = v {
-                    strings.push(CString::new(s.replace('\0', " ")).unwrap_or_default());
-                }
-            });
-            if status == Status::Ok {
-                for (i, s) in strings.iter().enumerate() {
-                    *value.add(i) = s.as_ptr();
-                }
-                inst.strings = strings;
+        entry::<M>(c, fname, MASK_GET, |inst| {
+            if nvr > 0 && (vr.is_null() || value.is_null()) {
+                inst.logger.error(&format!("{fname}: argument vr or value is NULL (nvr = {nvr})"));
+                return Status::Error;
             }
-            status
+            let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
+            let mut out = Vec::with_capacity(nvr);
+            let mut keep = Vec::new();
+            for &r in vrs {
+                let Some(index) = find::<M>(T::TYPE, r) else {
+                    inst.logger.error(&format!("{fname}: unknown value reference {r}: no {} variable has it", T::TYPE.name()));
+                    return Status::Error;
+                };
+                match inst.model.get(index, &inst.logger) {
+                    Ok(v) => match T::write(v, &mut keep) {
+                        Some(x) => out.push(x),
+                        None => {
+                            let name = M::variables()[index].name;
+                            inst.logger.error(&format!("{fname}: internal error: `{name}` gave a value of another type"));
+                            return Status::Error;
+                        }
+                    },
+                    Err(e) => return report(&inst.logger, fname, e),
+                }
+            }
+            for (i, x) in out.into_iter().enumerate() {
+                *value.add(i) = x;
+            }
+            if T::TYPE == VarType::String {
+                inst.strings = keep;
+            }
+            Status::Ok
         })
     }
 }
 
-/// The common part of the four setters: every value is checked first (type,
+/// fmi2SetReal/Integer/Boolean/String: every value is checked first (type,
 /// causality, variability now, finite and min/max); then the model sets all of
 /// them or none. An input out of range is fmi2Discard (FMI 2.0 allows it for
 /// fmi2Set*: the call is refused, the computation can go on); a parameter out of
 /// range, or one that may not change now, is fmi2Error. Either way nothing changes.
+///
+/// # Safety
+/// As [`entry`]; `vr` and `value` point to `nvr` elements (valid C strings for
+/// fmi2SetString).
+pub unsafe fn set<M: FmiModel, T: CType>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T::C,
+) -> fmi2Status {
+    let fname = T::SET;
+    unsafe {
+        entry::<M>(c, fname, MASK_SET, |inst| {
+            if nvr > 0 && (vr.is_null() || value.is_null()) {
+                inst.logger.error(&format!("{fname}: argument vr or value is NULL (nvr = {nvr})"));
+                return Status::Error;
+            }
+            if nvr == 0 {
+                return Status::Ok;
+            }
+            let vrs = std::slice::from_raw_parts(vr, nvr);
+            let mut values = Vec::with_capacity(nvr);
+            for (i, &x) in std::slice::from_raw_parts(value, nvr).iter().enumerate() {
+                match T::read(x) {
+                    Ok(v) => values.push(v),
+                    Err(why) => {
+                        inst.logger.error(&format!(
+                            "{fname}: value {i} (value reference {}) is {why}; nothing applied",
+                            vrs[i]
+                        ));
+                        return Status::Error;
+                    }
+                }
+            }
+            set_values(inst, fname, T::TYPE, vrs, values)
+        })
+    }
+}
+
+/// The checks of [`set`] that every type shares, then the model's set.
 fn set_values<M: FmiModel>(
     inst: &mut Instance<M>,
     fname: &str,
@@ -622,10 +774,7 @@ fn set_values<M: FmiModel>(
     vrs: &[fmi2ValueReference],
     values: Vec<Value>,
 ) -> Status {
-    let phase = match inst.mode {
-        Mode::Instantiated | Mode::InitializationMode => Phase::Setup,
-        _ => Phase::Running,
-    };
+    let phase = phase_of(inst.mode);
     let mut items = Vec::with_capacity(vrs.len());
     for (&vr, value) in vrs.iter().zip(values) {
         let Some(index) = find::<M>(ty, vr) else {
@@ -669,86 +818,6 @@ fn set_values<M: FmiModel>(
     match inst.model.set(&items, phase, &inst.logger) {
         Ok(()) => Status::Ok,
         Err(e) => report(&inst.logger, fname, e),
-    }
-}
-
-/// # Safety
-/// As [`entry`]; `vr` and `value` point to `nvr` elements.
-pub unsafe fn set_real<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
-    unsafe {
-        entry::<M>(c, F, MASK_SET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            if nvr == 0 {
-                return Status::Ok;
-            }
-            let vrs = std::slice::from_raw_parts(vr, nvr);
-            let values = std::slice::from_raw_parts(value, nvr).iter().map(|&x| Value::Real(x)).collect();
-            set_values(inst, F, VarType::Real, vrs, values)
-        })
-    }
-}
-
-/// # Safety
-/// As [`set_real`].
-pub unsafe fn set_integer<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
-    unsafe {
-        entry::<M>(c, F, MASK_SET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            if nvr == 0 {
-                return Status::Ok;
-            }
-            let vrs = std::slice::from_raw_parts(vr, nvr);
-            let values = std::slice::from_raw_parts(value, nvr).iter().map(|&x| Value::Integer(x)).collect();
-            set_values(inst, F, VarType::Integer, vrs, values)
-        })
-    }
-}
-
-/// # Safety
-/// As [`set_real`].
-pub unsafe fn set_boolean<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
-    unsafe {
-        entry::<M>(c, F, MASK_SET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            if nvr == 0 {
-                return Status::Ok;
-            }
-            let vrs = std::slice::from_raw_parts(vr, nvr);
-            let values = std::slice::from_raw_parts(value, nvr).iter().map(|&x| Value::Boolean(x != 0)).collect();
-            set_values(inst, F, VarType::Boolean, vrs, values)
-        })
-    }
-}
-
-/// # Safety
-/// As [`set_real`]; each string is a valid C string.
-pub unsafe fn set_string<M: FmiModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
-    const F: &str = "fmi2SetString";
-    unsafe {
-        entry::<M>(c, F, MASK_SET, |inst| {
-            null_args!(inst, F, nvr, vr, value);
-            if nvr == 0 {
-                return Status::Ok;
-            }
-            let vrs = std::slice::from_raw_parts(vr, nvr);
-            let mut values = Vec::with_capacity(nvr);
-            for (i, &p) in std::slice::from_raw_parts(value, nvr).iter().enumerate() {
-                match c_str(p) {
-                    Some(s) => values.push(Value::String(s.to_string())),
-                    None => {
-                        inst.logger.error(&format!(
-                            "{F}: value {i} (value reference {}) is NULL or not UTF-8; nothing applied",
-                            vrs[i]
-                        ));
-                        return Status::Error;
-                    }
-                }
-            }
-            set_values(inst, F, VarType::String, vrs, values)
-        })
     }
 }
 
@@ -807,7 +876,11 @@ pub unsafe fn set_fmu_state<M: FmiModel>(c: fmi2Component, state: fmi2FMUstate) 
                 return Status::Error;
             }
             let s = &*(state as *const FmuState<M::Snapshot>);
-            match inst.model.restore(&s.model, &inst.logger) {
+            if s.mode == Mode::Fatal {
+                inst.logger.error(&format!("{F}: the state is of an instance in the fatal state: it cannot be restored"));
+                return Status::Error;
+            }
+            match inst.model.restore(&s.model, phase_of(s.mode), &inst.logger) {
                 Ok(()) => {
                     inst.mode = s.mode;
                     inst.last_successful_time = s.last_successful_time;
@@ -905,10 +978,13 @@ pub unsafe fn deserialize_fmu_state<M: FmiModel>(
             let new = match FmuState::<M::Snapshot>::from_bytes::<M>(bytes) {
                 Ok(s) => s,
                 Err(m) => {
-                    inst.logger.error(&format!("{F}: {m}"));
+                    inst.logger.error(&format!("{F}: {m}; the state is refused"));
                     return Status::Error;
                 }
             };
+            if let Err(e) = inst.model.check_snapshot(&new.model, phase_of(new.mode)) {
+                return report(&inst.logger, F, ModelError { message: format!("{}; the state is refused", e.message), ..e });
+            }
             if (*state).is_null() {
                 *state = Box::into_raw(Box::new(new)) as fmi2FMUstate;
             } else {
@@ -976,23 +1052,25 @@ pub unsafe fn do_step<M: FmiModel>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _
     unsafe {
         entry::<M>(c, F, MASK_DO_STEP, |inst| {
             if !(h.is_finite() && h > 0.0) {
-                inst.logger.error(&format!("{F}: communicationStepSize {h} must be a finite number > 0"));
+                inst.logger.error(&format!("{F}: communicationStepSize {} must be a finite number > 0", num(h)));
                 return Status::Error;
             }
             let now = inst.model.time();
             let tol = 1e-8 * now.abs().max(1.0) + 1e-6 * h;
             if !t.is_finite() || (t - now).abs() > tol {
                 inst.logger.error(&format!(
-                    "{F}: currentCommunicationPoint {t} is not where the FMU stands (t = {now} s): steps must follow each other (fmi2SetFMUstate goes back)"
+                    "{F}: currentCommunicationPoint {} is not where the FMU stands (t = {} s): steps must follow each other (fmi2SetFMUstate goes back)", num(t), num(now)
                 ));
                 return Status::Error;
             }
-            inst.logger.call(|| format!("{F}(currentCommunicationPoint={t}, communicationStepSize={h})"));
+            inst.logger.call(|| format!("{F}(currentCommunicationPoint={}, communicationStepSize={})", num(t), num(h)));
             match inst.model.do_step(t, h, &inst.logger) {
                 Ok(()) => {
                     inst.last_successful_time = inst.model.time();
                     Status::Ok
                 }
+                // refused before it started: nothing changed, the instance steps on
+                Err(e) if e.refused => report(&inst.logger, F, e),
                 Err(e) => {
                     inst.last_successful_time = inst.model.time();
                     inst.mode = match e.status {

@@ -1,10 +1,12 @@
 //! Forwards messages to the importer's `fmi2CallbackLogger`, by log category.
 //!
-//! The status categories (`logStatusWarning`, `logStatusDiscard`, `logStatusError`,
-//! `logStatusFatal`) are on from fmi2Instantiate: a refused value or a discarded step
-//! always says why. The debug categories (`logEvents`, `logCalls`) follow
-//! `loggingOn`. fmi2SetDebugLogging switches any of them, as FMI 2.0 says (no
-//! categories named: all of them).
+//! Messages with a status other than fmi2OK (the categories `logStatusWarning`,
+//! `logStatusDiscard`, `logStatusError`, `logStatusFatal`) are always passed on,
+//! whatever `loggingOn` or fmi2SetDebugLogging say, as the Reference FMUs do: a
+//! refused value or a discarded step always says why, also after an importer
+//! switched "all categories" off (fmpy and others do that to silence debug output).
+//! The debug categories (`logEvents`, `logCalls`) follow `loggingOn` and
+//! fmi2SetDebugLogging (no categories named: all of them).
 
 use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 use std::ffi::CString;
@@ -63,6 +65,8 @@ impl Logger {
         self.instance_name.to_str().unwrap_or("?")
     }
 
+    /// Whether a category is switched on (for fmi2OK messages; the status
+    /// categories are reported whatever this says).
     pub fn is_enabled(&self, category: &str) -> bool {
         self.enabled.iter().any(|(c, on)| c == category && *on)
     }
@@ -87,14 +91,14 @@ impl Logger {
         Ok(())
     }
 
-    /// Logs under `category` if it is on.
+    /// Logs under `category` if it is on; a status other than fmi2OK always.
     pub fn log(&self, status: Status, category: &str, message: &str) {
-        if !self.is_enabled(category) {
+        if status == Status::Ok && !self.is_enabled(category) {
             return;
         }
         let Some(callback) = self.callback else { return };
         let category = c_text(category);
-        let message = c_text(message);
+        let message = c_text(&super::text::cap(message));
         // The logger is printf-like: pass the text as an argument of "%s" so that a
         // '%' in a message (a file name, say) is printed, not interpreted.
         unsafe {

@@ -5,9 +5,11 @@
 //! does), and `src/model.rs` is the one implementation, bound to the exports in
 //! `export.rs`. `docs/fmu.md` lists every exported function and what it does.
 
+pub mod checksum;
 pub mod export;
 pub mod instance;
 pub mod logger;
+pub mod text;
 pub mod uri;
 pub mod variables;
 
@@ -82,10 +84,11 @@ impl Value {
 impl std::fmt::Display for Value {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Value::Real(x) => write!(f, "{x}"),
+            // short forms: a rejected value is echoed in messages (issue 9, item 7)
+            Value::Real(x) => write!(f, "{}", text::num(*x)),
             Value::Integer(i) => write!(f, "{i}"),
             Value::Boolean(b) => write!(f, "{b}"),
-            Value::String(s) => write!(f, "{s:?}"),
+            Value::String(s) => write!(f, "{}", text::short(s)),
         }
     }
 }
@@ -95,14 +98,21 @@ impl std::fmt::Display for Value {
 pub struct ModelError {
     pub status: Status,
     pub message: String,
+    /// The call was refused before it changed anything: the state machine stays
+    /// where it is (fmi2DoStep otherwise goes to the error state on fmi2Error).
+    pub refused: bool,
 }
 
 impl ModelError {
     pub fn error(message: impl Into<String>) -> ModelError {
-        ModelError { status: Status::Error, message: message.into() }
+        ModelError { status: Status::Error, message: message.into(), refused: false }
     }
     pub fn discard(message: impl Into<String>) -> ModelError {
-        ModelError { status: Status::Discard, message: message.into() }
+        ModelError { status: Status::Discard, message: message.into(), refused: false }
+    }
+    /// fmi2Error for arguments the model refuses without doing anything.
+    pub fn refused(message: impl Into<String>) -> ModelError {
+        ModelError { status: Status::Error, message: message.into(), refused: true }
     }
 }
 
@@ -146,7 +156,12 @@ pub trait FmiModel: Sized {
     /// Advances from `t` by `h`; on failure the model is back at `t`.
     fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> Result<(), ModelError>;
     fn save(&mut self, log: &Logger) -> Result<Self::Snapshot, ModelError>;
-    fn restore(&mut self, snapshot: &Self::Snapshot, log: &Logger) -> Result<(), ModelError>;
+    /// The checks a snapshot from outside (fmi2DeSerializeFMUstate) passes before
+    /// it becomes an FMU state; `phase` is where the state's state machine stands.
+    fn check_snapshot(&self, snapshot: &Self::Snapshot, phase: Phase) -> Result<(), ModelError>;
+    /// Restores a snapshot after every check (those of `check_snapshot` and those
+    /// that need the model); a refused one leaves the model exactly as it was.
+    fn restore(&mut self, snapshot: &Self::Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError>;
     fn snapshot_to_bytes(snapshot: &Self::Snapshot) -> Vec<u8>;
     fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String>;
 }

@@ -3,6 +3,8 @@
 //! `build.rs` from the XML; the generic layer uses it for the checks that are the
 //! same for every model (type, causality, variability, finite, min/max).
 
+use super::text::num;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
     Real,
@@ -87,9 +89,9 @@ impl Variable {
     pub fn range_text(&self) -> String {
         let unit = self.unit.map(|u| format!(" {u}")).unwrap_or_default();
         match (self.min, self.max) {
-            (Some(lo), Some(hi)) => format!("{lo} to {hi}{unit}"),
-            (Some(lo), None) => format!(">= {lo}{unit}"),
-            (None, Some(hi)) => format!("<= {hi}{unit}"),
+            (Some(lo), Some(hi)) => format!("{} to {}{unit}", num(lo), num(hi)),
+            (Some(lo), None) => format!(">= {}{unit}", num(lo)),
+            (None, Some(hi)) => format!("<= {}{unit}", num(hi)),
             (None, None) => match self.ty {
                 VarType::Real => "a finite number".into(),
                 VarType::Integer => "any integer".into(),
@@ -103,12 +105,12 @@ impl Variable {
     /// message names the variable, the value and the allowed range.
     pub fn check_number(&self, x: f64) -> Result<(), String> {
         if !x.is_finite() {
-            return Err(format!("non-finite value {x} for `{}`: allowed {}", self.name, self.range_text()));
+            return Err(format!("non-finite value {} for `{}`: allowed {}", num(x), self.name, self.range_text()));
         }
         let below = self.min.is_some_and(|lo| x < lo);
         let above = self.max.is_some_and(|hi| x > hi);
         if below || above {
-            return Err(format!("invalid value {x} for `{}`: allowed {}", self.name, self.range_text()));
+            return Err(format!("invalid value {} for `{}`: allowed {}", num(x), self.name, self.range_text()));
         }
         Ok(())
     }

@@ -1,0 +1,150 @@
+//! The outputs and calculated parameters of the XML, one method each: the model's
+//! side of the generated trait `table::Outputs` (a variable added to the XML does
+//! not compile until it has its method here).
+
+use super::table::Outputs;
+use super::LastStep;
+use crate::{Scene, Simulation};
+
+/// What the outputs are read from: the simulation, its scene, the last step.
+pub(super) struct View<'a> {
+    pub sim: &'a Simulation,
+    pub scene: &'a Scene,
+    pub last: &'a LastStep,
+}
+
+/// Station `i` of a per-station vector; 0 where the scene has fewer stations
+/// (the circle has none), so outputs stay finite.
+fn at(x: &[f64], i: usize) -> f64 {
+    x.get(i).copied().unwrap_or(0.0)
+}
+
+/// The right end of the tube: the last station.
+fn last(x: &[f64]) -> f64 {
+    x.last().copied().unwrap_or(0.0)
+}
+
+/// A count as an fmi2Integer (saturating: a count never wraps negative).
+fn int(n: u64) -> i32 {
+    n.min(i32::MAX as u64) as i32
+}
+
+impl Outputs for View<'_> {
+    fn net_flow(&self) -> f64 {
+        last(&self.sim.diagnostics().flux)
+    }
+    fn mean_net_flow(&self) -> f64 {
+        last(&self.sim.diagnostics().mean_flux)
+    }
+    fn cycle_net_flow(&self) -> f64 {
+        last(&self.sim.diagnostics().cycle_mean_flux)
+    }
+    fn pumping_flow(&self) -> f64 {
+        last(&self.sim.diagnostics().pumping_flux)
+    }
+    fn flux_1(&self) -> f64 {
+        at(&self.sim.diagnostics().flux, 0)
+    }
+    fn flux_2(&self) -> f64 {
+        at(&self.sim.diagnostics().flux, 1)
+    }
+    fn flux_3(&self) -> f64 {
+        at(&self.sim.diagnostics().flux, 2)
+    }
+    fn flux_4(&self) -> f64 {
+        at(&self.sim.diagnostics().flux, 3)
+    }
+    fn flux_5(&self) -> f64 {
+        at(&self.sim.diagnostics().flux, 4)
+    }
+    fn wall_displacement(&self) -> f64 {
+        self.sim.diagnostics().wall_displacement
+    }
+    fn target_displacement(&self) -> f64 {
+        self.sim.diagnostics().target_displacement
+    }
+    fn volume_change(&self) -> f64 {
+        self.sim.diagnostics().volume_change
+    }
+    fn pump_power(&self) -> f64 {
+        self.sim.diagnostics().pump_power
+    }
+    fn work(&self) -> f64 {
+        self.sim.diagnostics().work
+    }
+    fn cycle_work(&self) -> f64 {
+        self.sim.diagnostics().cycle_work
+    }
+    fn cfl(&self) -> f64 {
+        self.sim.diagnostics().cfl
+    }
+    fn max_abs_u(&self) -> f64 {
+        self.sim.diagnostics().max_abs_u
+    }
+    fn mean_uz(&self) -> f64 {
+        self.sim.diagnostics().mean_uz
+    }
+    fn mixing_index(&self) -> f64 {
+        self.sim.diagnostics().mixing.unwrap_or(0.0)
+    }
+    fn mixing_entropy(&self) -> f64 {
+        self.sim.diagnostics().entropy.unwrap_or(0.0)
+    }
+    fn mixing_entropy_rate(&self) -> f64 {
+        self.last.entropy_rate
+    }
+    fn phase(&self) -> f64 {
+        self.sim.diagnostics().phase
+    }
+    fn cycles(&self) -> i32 {
+        int(self.sim.diagnostics().cycles)
+    }
+    fn substeps(&self) -> i32 {
+        self.last.substeps
+    }
+    fn retries(&self) -> i32 {
+        self.last.retries
+    }
+    fn scene_json(&self) -> String {
+        self.scene.to_json()
+    }
+    fn h(&self) -> f64 {
+        self.scene.spacing()
+    }
+    fn substep_max(&self) -> f64 {
+        self.scene.dt
+    }
+    fn tube_radius(&self) -> f64 {
+        self.scene.radius
+    }
+    fn tube_length(&self) -> f64 {
+        self.scene.length
+    }
+    fn nx(&self) -> i32 {
+        int(self.scene.nx as u64)
+    }
+    fn ny(&self) -> i32 {
+        int(self.scene.ny as u64)
+    }
+    fn nz(&self) -> i32 {
+        int(self.scene.nz as u64)
+    }
+    fn n_stations(&self) -> i32 {
+        int(self.scene.n_stations as u64)
+    }
+    fn station_z_1(&self) -> f64 {
+        at(&self.sim.diagnostics().station_z, 0)
+    }
+    fn station_z_2(&self) -> f64 {
+        at(&self.sim.diagnostics().station_z, 1)
+    }
+    fn station_z_3(&self) -> f64 {
+        at(&self.sim.diagnostics().station_z, 2)
+    }
+    fn station_z_4(&self) -> f64 {
+        at(&self.sim.diagnostics().station_z, 3)
+    }
+    fn station_z_5(&self) -> f64 {
+        at(&self.sim.diagnostics().station_z, 4)
+    }
+}

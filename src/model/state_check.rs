@@ -1,0 +1,252 @@
+//! The checks an FMU state passes on the way in (fmi2DeSerializeFMUstate and
+//! fmi2SetFMUstate; issue 9, item 3). A state may come from a file, another
+//! process or another build: it gets every check that fmi2Set* and the scene make,
+//! and the ones that keep the next step from panicking or stepping on NaN. A state
+//! that fails any of them is refused before anything of the instance changes.
+
+use std::path::Path;
+
+use super::{check_setting, effective_scene, num, short, RunSnapshot, Settings, Snapshot, Values, Var};
+use crate::diagnostics::CycleMarks;
+use crate::fmi::{Phase, Value};
+use crate::{Diagnostics, Scene, State};
+
+/// What a snapshot says of itself; gives the scene of its simulation, if it has one.
+/// `phase` is where the state machine of the state stands: after initialization
+/// (`Running`) a state must hold a simulation (else the next get would build a new
+/// one and the time would go back to the start).
+pub(super) fn check_alone(s: &Snapshot, phase: Phase, resources: Option<&Path>) -> Result<Option<Scene>, String> {
+    check_settings(&s.settings, "the state's", resources)?;
+    finite("start time", s.start_time)?;
+    finite("time", s.time)?;
+    if s.time < s.start_time - 1e-9 * s.start_time.abs().max(1.0) {
+        return Err(format!("the state's time {} s is before its start time {} s", num(s.time), num(s.start_time)));
+    }
+    let max_retries = Var::MaxRetries.info().max.unwrap_or(f64::INFINITY);
+    if s.last.substeps < 0 || s.last.retries < 0 || s.last.retries as f64 > max_retries {
+        return Err(format!("the state's last step has {} substeps and {} retries", s.last.substeps, s.last.retries));
+    }
+    finite("mixing entropy rate", s.last.entropy_rate)?;
+    let Some(rs) = &s.run else {
+        if phase == Phase::Running {
+            return Err("the state is of an initialized FMU but holds no simulation".into());
+        }
+        return Ok(None);
+    };
+    Ok(Some(check_run(s, rs, resources)?))
+}
+
+fn finite(what: &str, x: f64) -> Result<(), String> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("the state's {what} is {}: allowed a finite number", num(x)))
+    }
+}
+
+fn all_finite(what: &str, xs: impl IntoIterator<Item = f64>) -> Result<(), String> {
+    match xs.into_iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        None => Ok(()),
+        Some((i, x)) => Err(format!("the state's {what} [{i}] is {}: allowed a finite number", num(x))),
+    }
+}
+
+/// Every value as fmi2Set* would check it: the XML's range, finite, and the
+/// model's own checks (the scene must resolve, the scheme must be known...).
+fn check_settings(st: &Settings, whose: &str, resources: Option<&Path>) -> Result<(), String> {
+    if !st.user_set.is_valid() {
+        return Err(format!("{whose} record of values set by the user names variables this FMU does not have"));
+    }
+    for var in Values::SETTABLE {
+        let info = var.info();
+        let value = st.values.get(var).expect("a settable variable has a value");
+        let number = match value {
+            Value::Real(x) => Some(x),
+            Value::Integer(i) => Some(i as f64),
+            _ => None,
+        };
+        if let Some(x) = number {
+            info.check_number(x).map_err(|m| format!("{whose} {m}"))?;
+        }
+        check_setting(var, &value, resources).map_err(|e| format!("{whose} {}", e.message))?;
+    }
+    Ok(())
+}
+
+fn check_run(s: &Snapshot, rs: &RunSnapshot, resources: Option<&Path>) -> Result<Scene, String> {
+    let scene = Scene::from_json(&rs.scene_json).map_err(|e| format!("the state's scene: {e}"))?;
+    check_settings(&rs.built_from, "the state's simulation's", resources)?;
+    // The values must be those the simulation was built from: else the next get
+    // would build another simulation and the time would go back to the start.
+    if let Some(var) = s.settings.differs_from(&rs.built_from) {
+        return Err(format!(
+            "the state's `{}` ({}) is not the one its simulation was built from ({})",
+            var.info().name,
+            s.settings.values.get(var).unwrap(),
+            rs.built_from.values.get(var).unwrap()
+        ));
+    }
+    // ... and the scene the one those values give.
+    let expected = effective_scene(&rs.built_from, resources)
+        .map_err(|e| format!("the scene of the state's values does not build here: {}", e.message))?;
+    if expected != scene {
+        return Err(format!(
+            "the state's scene is not the one its values give (scene {}): the state was changed, or the scene file it names",
+            short(&rs.built_from.values.scene)
+        ));
+    }
+    let [f, a, d] = s.settings.forcing();
+    scene.check_forcing(f, a, d).map_err(|e| format!("the state's inputs: {}", super::describe(&e)))?;
+    check_state(&rs.state, &scene, s)?;
+    Ok(scene)
+}
+
+/// The simulation's state: sizes that fit the scene, numbers that are finite, a
+/// forcing the scene allows, a time that agrees with the model's.
+fn check_state(st: &State, scene: &Scene, s: &Snapshot) -> Result<(), String> {
+    if (st.nx, st.ny, st.nz) != (scene.nx, scene.ny, scene.nz) {
+        return Err(format!(
+            "the state's grid {} x {} x {} is not its scene's {} x {} x {}",
+            st.nx, st.ny, st.nz, scene.nx, scene.ny, scene.nz
+        ));
+    }
+    let nodes = scene.nx.checked_mul(scene.ny).and_then(|n| n.checked_mul(scene.nz)).ok_or("the state's grid overflows")?;
+    for (c, u) in st.u.iter().enumerate() {
+        if u.len() != nodes {
+            return Err(format!("the state's velocity component {c} has {} values for {nodes} nodes", u.len()));
+        }
+        all_finite("velocity", u.iter().copied())?;
+    }
+    all_finite("points", st.points.iter().flatten().copied())?;
+    all_finite("tracers", st.tracers.iter().flatten().copied())?;
+    for (what, x) in [("simulation time", st.t), ("phase", st.phase)] {
+        finite(what, x)?;
+    }
+    scene
+        .check_forcing(st.frequency, st.amplitude, st.duty)
+        .map_err(|e| format!("the state's forcing in use: {}", super::describe(&e)))?;
+    check_diagnostics(&st.diagnostics)?;
+    check_marks(&st.cycle_marks, st.diagnostics.flux.len())?;
+    if st.t != st.diagnostics.t {
+        return Err(format!("the state's time {} s and its diagnostics' {} s differ", num(st.t), num(st.diagnostics.t)));
+    }
+    // The simulation's clock starts at 0 at the model's start time.
+    let elapsed = s.time - s.start_time;
+    if (st.t - elapsed).abs() > 1e-6 * s.time.abs().max(1.0) {
+        return Err(format!(
+            "the state's simulation stands at t = {} s after the start, its communication time at {} s",
+            num(st.t),
+            num(elapsed)
+        ));
+    }
+    Ok(())
+}
+
+/// Every number finite and the per-station vectors of one length. The match names
+/// every field: a field added to `Diagnostics` must be added here (it does not
+/// compile otherwise).
+fn check_diagnostics(d: &Diagnostics) -> Result<(), String> {
+    let Diagnostics {
+        t,
+        step: _,
+        phase,
+        dt,
+        station_z,
+        flux,
+        flux_integral,
+        mean_flux,
+        cycle_mean_flux,
+        pumping_flux,
+        cycles: _,
+        mean_uz,
+        wall_force_z,
+        advection_force_z,
+        wall_impulse_z,
+        advection_impulse_z,
+        disc_area,
+        wall_displacement,
+        target_displacement,
+        volume,
+        volume0,
+        volume_change,
+        pump_power,
+        work,
+        cycle_work,
+        cfl,
+        max_abs_u,
+        u_rms,
+        mixing,
+        entropy,
+    } = d;
+    let scalars = [
+        t,
+        phase,
+        dt,
+        mean_uz,
+        wall_force_z,
+        advection_force_z,
+        wall_impulse_z,
+        advection_impulse_z,
+        disc_area,
+        wall_displacement,
+        target_displacement,
+        volume,
+        volume0,
+        volume_change,
+        pump_power,
+        work,
+        cycle_work,
+        cfl,
+        max_abs_u,
+        u_rms,
+    ];
+    all_finite("diagnostics", scalars.into_iter().copied().chain(mixing.iter().copied()).chain(entropy.iter().copied()))?;
+    let n = flux.len();
+    for (what, v) in [
+        ("station_z", station_z),
+        ("flux", flux),
+        ("flux_integral", flux_integral),
+        ("mean_flux", mean_flux),
+        ("cycle_mean_flux", cycle_mean_flux),
+        ("pumping_flux", pumping_flux),
+    ] {
+        if v.len() != n {
+            return Err(format!("the state's diagnostics `{what}` has {} stations, `flux` {n}", v.len()));
+        }
+        all_finite(what, v.iter().copied())?;
+    }
+    Ok(())
+}
+
+fn check_marks(m: &CycleMarks, stations: usize) -> Result<(), String> {
+    let CycleMarks { last_t, last_flux_integral, last_work, cycle_index: _ } = m;
+    all_finite("cycle marks", [*last_t, *last_work].into_iter().chain(last_flux_integral.iter().copied()))?;
+    if last_flux_integral.len() != stations {
+        return Err(format!("the state's cycle marks have {} stations, its diagnostics {stations}", last_flux_integral.len()));
+    }
+    Ok(())
+}
+
+/// What needs the simulation the state goes into: every length and shape as that
+/// simulation's own state (`reference`, a state it saved) has it.
+pub(super) fn check_against(st: &State, reference: &State) -> Result<(), String> {
+    if st.version != reference.version {
+        return Err(format!("state format version {}; this build reads {}", st.version, reference.version));
+    }
+    let sizes = |s: &State| {
+        let d = &s.diagnostics;
+        (
+            [s.u[0].len(), s.u[1].len(), s.u[2].len(), s.points.len(), s.tracers.len()],
+            [d.station_z.len(), d.flux.len(), s.cycle_marks.last_flux_integral.len()],
+            (d.mixing.is_some(), d.entropy.is_some()),
+        )
+    };
+    let (got, want) = (sizes(st), sizes(reference));
+    if got != want {
+        return Err(format!(
+            "the state's sizes (velocity, points, tracers: {:?}; stations: {:?}; mixing, entropy: {:?}) are not this simulation's ({:?}; {:?}; {:?})",
+            got.0, got.1, got.2, want.0, want.1, want.2
+        ));
+    }
+    Ok(())
+}
