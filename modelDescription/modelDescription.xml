@@ -212,7 +212,7 @@
       <Real start="1" min="0.25" max="4"/>
     </ScalarVariable>
     <ScalarVariable name="dt" valueReference="107" causality="parameter" variability="fixed" initial="exact"
-      description="Longest immersed boundary substep; each fmi2DoStep takes equal substeps no longer than this. 0 = the scene's dt, scaled by resolution (paper: 0.001 s, fast: 0.004 s)">
+      description="Longest immersed boundary substep; each fmi2DoStep takes equal substeps no longer than this. 0 = the scene's dt, scaled by resolution (paper: 0.001 s, fast: 0.004 s); otherwise at least 1/1000 of that (shorter substeps add no accuracy the grid can show), checked at fmi2ExitInitializationMode">
       <Real unit="s" start="0" min="0" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="scheme" valueReference="108" causality="parameter" variability="fixed" initial="exact"
@@ -224,11 +224,11 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="threads" valueReference="110" causality="parameter" variability="fixed" initial="exact"
-      description="Worker threads of this instance: 0 = all the machine's cores; use 1 for parameter sweeps that run many instances in parallel">
-      <Integer start="0" min="0" max="1024"/>
+      description="Worker threads of this instance: 0 = all the machine's cores; use 1 for parameter sweeps that run many instances in parallel. At most 64: the speed-up ends at the core count, and each thread is an OS thread of the host process">
+      <Integer start="0" min="0" max="64"/>
     </ScalarVariable>
     <ScalarVariable name="max_retries" valueReference="111" causality="parameter" variability="tunable" initial="exact"
-      description="How many times an unstable fmi2DoStep is retried from its start with halved substeps before it returns fmi2Discard">
+      description="How many times an unstable fmi2DoStep is retried from its start with halved substeps before it returns fmi2Discard. At most 10 (1024 times the substeps); retries also stop where one fmi2DoStep would pass its bound on substeps">
       <Integer start="4" min="0" max="10"/>
     </ScalarVariable>
 

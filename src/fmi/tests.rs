@@ -89,7 +89,15 @@ impl FmiModel for Toy {
     fn save(&mut self, _: &Logger) -> Result<Toy, ModelError> {
         Ok(self.clone())
     }
-    fn restore(&mut self, s: &Toy, _: &Logger) -> Result<(), ModelError> {
+    fn check_snapshot(&self, s: &Toy, _: Phase) -> Result<(), ModelError> {
+        if s.t.is_finite() {
+            Ok(())
+        } else {
+            Err(ModelError::error("t is not finite"))
+        }
+    }
+    fn restore(&mut self, s: &Toy, phase: Phase, _: &Logger) -> Result<(), ModelError> {
+        self.check_snapshot(s, phase)?;
         *self = s.clone();
         Ok(())
     }
@@ -163,11 +171,11 @@ impl Toyc {
         }
     }
     fn set_real(&self, vr: &[u32], v: &[f64]) -> fmi2Status {
-        unsafe { i::set_real::<Toy>(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
+        unsafe { i::set::<Toy, i::Real>(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
     }
     fn get_real(&self, vr: u32) -> (fmi2Status, f64) {
         let mut x = f64::NAN;
-        let s = unsafe { i::get_real::<Toy>(self.c, &vr, 1, &mut x) };
+        let s = unsafe { i::get::<Toy, i::Real>(self.c, &vr, 1, &mut x) };
         (s, x)
     }
     fn last(&self) -> String {
@@ -186,7 +194,7 @@ fn a_panic_in_the_model_is_caught_logged_and_answers_fatal() {
     let t = Toyc::new("panics");
     t.init();
     let boom = 1;
-    assert_eq!(unsafe { i::set_integer::<Toy>(t.c, &4, 1, &boom) }, fmi2Status_fmi2OK);
+    assert_eq!(unsafe { i::set::<Toy, i::Integer>(t.c, &4, 1, &boom) }, fmi2Status_fmi2OK);
     assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) }, fmi2Status_fmi2Fatal);
     assert!(t.last().contains("panic: boom in the model"), "{}", t.last());
     // nothing but fmi2FreeInstance afterwards
@@ -226,7 +234,7 @@ fn sets_are_checked_all_before_any_is_applied() {
     assert_eq!(t.set_real(&[2], &[3.0]), fmi2Status_fmi2Error, "fixed after initialization");
     assert!(t.last().contains("fixed parameter"), "{}", t.last());
     let boom = 2;
-    assert_eq!(unsafe { i::set_integer::<Toy>(t.c, &4, 1, &boom) }, fmi2Status_fmi2OK, "tunable");
+    assert_eq!(unsafe { i::set::<Toy, i::Integer>(t.c, &4, 1, &boom) }, fmi2Status_fmi2OK, "tunable");
     assert_eq!(t.set_real(&[1], &[3.0]), fmi2Status_fmi2OK);
 }
 
@@ -237,11 +245,22 @@ fn debug_logging_switches_categories_and_refuses_unknown_ones() {
     let ptrs: Vec<*const std::ffi::c_char> = cats.iter().map(|c| c.as_ptr()).collect();
     assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) }, fmi2Status_fmi2Error);
     assert!(t.last().contains("logNope") && t.last().contains("logStatusError"));
-    // all off: an error is then silent
+    // all off (as fmpy does to silence debug output): errors and discards still
+    // say why, calls are no longer listed
     assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 0, 0, std::ptr::null()) }, fmi2Status_fmi2OK);
     let before = log_of("logging").len();
     assert_eq!(t.set_real(&[99], &[1.0]), fmi2Status_fmi2Error);
-    assert_eq!(log_of("logging").len(), before);
+    assert_eq!(t.set_real(&[1], &[50.0]), fmi2Status_fmi2Discard);
+    let log = log_of("logging");
+    assert_eq!(log.len(), before + 2, "{:?}", &log[before..]);
+    assert!(log[before].contains("unknown value reference 99"), "{}", log[before]);
+    assert!(log[before + 1].contains("`x`") && log[before + 1].contains("50"), "{}", log[before + 1]);
+    // naming the status categories does not switch them off either
+    let cats = [CString::new("logStatusError").unwrap(), CString::new("logStatusDiscard").unwrap()];
+    let ptrs: Vec<*const std::ffi::c_char> = cats.iter().map(|c| c.as_ptr()).collect();
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 0, 2, ptrs.as_ptr()) }, fmi2Status_fmi2OK);
+    assert_eq!(t.set_real(&[98], &[1.0]), fmi2Status_fmi2Error);
+    assert!(t.last().contains("unknown value reference 98"), "{}", t.last());
     // a '%' in a message is printed, not interpreted
     assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 0, std::ptr::null()) }, fmi2Status_fmi2OK);
     let pct = [CString::new("50%s%n").unwrap()];
@@ -311,4 +330,58 @@ fn instantiate_refuses_wrong_type_guid_or_name() {
     }
     let log = log_of("refused").join("\n");
     assert!(log.contains("co-simulation") && log.contains("{other}"), "{log}");
+}
+
+#[test]
+fn refused_calls_are_listed_under_log_calls() {
+    let t = Toyc::new("refused-calls");
+    let on = [CString::new("logCalls").unwrap()];
+    let ptrs: Vec<*const std::ffi::c_char> = on.iter().map(|c| c.as_ptr()).collect();
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) }, fmi2Status_fmi2OK);
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) }, fmi2Status_fmi2Error);
+    let log = log_of("refused-calls");
+    assert!(log.iter().any(|m| m.contains("fmi2DoStep -> fmi2Error") && m.contains("instantiated")), "{log:?}");
+}
+
+/// A serialized state: flip any bit, cut it, or add to it, and it is refused.
+#[test]
+fn serialized_states_are_refused_when_damaged_cut_or_extended() {
+    let t = Toyc::new("state-bytes-damaged");
+    t.init();
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 1.0, 1) }, fmi2Status_fmi2OK);
+    let mut st: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(unsafe { i::get_fmu_state::<Toy>(t.c, &mut st) }, fmi2Status_fmi2OK);
+    let mut size = 0usize;
+    assert_eq!(unsafe { i::serialized_fmu_state_size::<Toy>(t.c, st, &mut size) }, fmi2Status_fmi2OK);
+    let mut buf = vec![0 as fmi2Byte; size];
+    assert_eq!(unsafe { i::serialize_fmu_state::<Toy>(t.c, st, buf.as_mut_ptr(), size) }, fmi2Status_fmi2OK);
+    let load = |b: &[fmi2Byte]| {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        let status = unsafe { i::deserialize_fmu_state::<Toy>(t.c, b.as_ptr(), b.len(), &mut s) };
+        if !s.is_null() {
+            unsafe { i::free_fmu_state::<Toy>(t.c, &mut s) };
+        }
+        status
+    };
+    assert_eq!(load(&buf), fmi2Status_fmi2OK);
+    for bit in 0..size * 8 {
+        let mut b = buf.clone();
+        b[bit / 8] ^= 1 << (bit % 8);
+        assert_eq!(load(&b), fmi2Status_fmi2Error, "bit {bit} of {}", size * 8);
+    }
+    let mut longer = buf.clone();
+    longer.push(0);
+    assert_eq!(load(&longer), fmi2Status_fmi2Error);
+    assert!(t.last().contains("payload"), "{}", t.last());
+    assert_eq!(load(&buf[..size - 1]), fmi2Status_fmi2Error);
+    // the model's own check runs too: a NaN time (checksum made right) is refused
+    let mut nan: Vec<u8> = buf.iter().map(|&b| b as u8).collect();
+    let payload = size - 40;
+    nan[payload + 24..payload + 32].copy_from_slice(&f64::NAN.to_le_bytes());
+    let sum = checksum::fnv1a64(&[&nan[..payload - 8], &nan[payload..]]);
+    nan[payload - 8..payload].copy_from_slice(&sum.to_le_bytes());
+    let nan: Vec<fmi2Byte> = nan.iter().map(|&b| b as fmi2Byte).collect();
+    assert_eq!(load(&nan), fmi2Status_fmi2Error);
+    assert!(t.last().contains("t is not finite"), "{}", t.last());
+    unsafe { i::free_fmu_state::<Toy>(t.c, &mut st) };
 }
