@@ -174,5 +174,22 @@ def core_ready(md, unzipdir):
     return True
 
 
+def custom_scene(slave, **changes):
+    """The fast scene as JSON text (the `scene` parameter takes it) with forcing and
+    fluid other than the start values (the paper's): f = 2.45 Hz, a = 0.5 cm,
+    d = 0.4, mu = 0.02, one thread; `changes` on top."""
+    import json
+
+    s = slave("scene-source")
+    s.fmu.setupExperiment(startTime=0.0)
+    s.set(scene="fast", threads=1)
+    s.fmu.enterInitializationMode()
+    scene = json.loads(s.get("scene_json"))
+    s.free()
+    scene.update(name="custom", f=2.45, a=0.5, d=0.4, mu=0.02, threads=1)
+    scene.update(changes)
+    return json.dumps(scene)
+
+
 def finite(x):
     return isinstance(x, float) and math.isfinite(x)

@@ -8,7 +8,7 @@ import random
 
 import pytest
 
-from conftest import DISCARD, ERROR, OK, finite
+from conftest import DISCARD, ERROR, OK, custom_scene, finite
 from fmustate import MODES, SerializedState
 
 
@@ -158,21 +158,8 @@ def test_errors_are_reported_after_all_categories_are_switched_off(slave, core_r
 
 # --- item 5: a value the user set wins over the scene, whatever it is ---
 
-def _custom_scene(slave, **changes):
-    """The fast scene as JSON text, with other forcing (f = 2.45 Hz, ...)."""
-    s = slave("scene-source")
-    s.fmu.setupExperiment(startTime=0.0)
-    s.set(scene="fast", threads=1)
-    s.fmu.enterInitializationMode()
-    scene = json.loads(s.get("scene_json"))
-    s.free()
-    scene.update(name="custom", f=2.45, a=0.5, d=0.4, mu=0.02, threads=1)
-    scene.update(changes)
-    return json.dumps(scene)
-
-
 def test_inputs_set_to_their_start_value_win_over_the_scene(slave, core_ready):
-    scene = _custom_scene(slave)
+    scene = custom_scene(slave)
     s = slave()
     # 4, 0.64, 0.5 and 0.01 are the start values (the paper's)
     s.initialize(scene=scene, frequency=4.0, amplitude=0.64, duty=0.5, mu=0.01)
@@ -180,15 +167,6 @@ def test_inputs_set_to_their_start_value_win_over_the_scene(slave, core_ready):
     assert json.loads(s.get("scene_json"))["mu"] == 0.01
     s.step(0.1)
     assert s.get("phase") == pytest.approx(0.4)  # 4 Hz x 0.1 s
-
-
-def test_inputs_left_unset_read_the_scene_forcing(slave, core_ready):
-    s = slave()
-    s.initialize(scene=_custom_scene(slave))
-    assert (s.get("frequency"), s.get("amplitude"), s.get("duty")) == (2.45, 0.5, 0.4)
-    assert json.loads(s.get("scene_json"))["mu"] == 0.02
-    s.step(0.1)
-    assert s.get("phase") == pytest.approx(0.245)  # 2.45 Hz x 0.1 s
 
 
 # --- item 7: messages ---

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from conftest import finite
+from conftest import custom_scene, finite
 
 
 def test_do_step_advances_exactly_the_step_with_substeps_no_longer_than_dt(slave, core_ready):
@@ -137,10 +137,16 @@ def test_parameters_take_effect_and_calculated_parameters_report_them(slave, cor
 
 
 def test_inputs_left_unset_read_the_scene_forcing(slave, core_ready):
+    import json
+
+    # a scene whose forcing and viscosity differ from the start values (the paper's)
     s = slave()
-    s.initialize(scene="fast", threads=1)
-    assert (s.get("frequency"), s.get("amplitude"), s.get("duty")) == (4.0, 0.64, 0.5)
+    s.initialize(scene=custom_scene(slave))
+    assert (s.get("frequency"), s.get("amplitude"), s.get("duty")) == (2.45, 0.5, 0.4)
+    assert json.loads(s.get("scene_json"))["mu"] == 0.02
     assert s.get("dt") == 0.0 and s.get("substep_max") == 0.004
+    s.step(0.1)
+    assert s.get("phase") == pytest.approx(0.245)  # 2.45 Hz x 0.1 s
 
 
 def test_a_state_of_another_grid_rebuilds_the_simulation(slave, core_ready):
