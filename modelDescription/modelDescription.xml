@@ -7,7 +7,7 @@
   binds to a Simulation, and scripts/gen_docs.py generates documentation/index.html
   from it. Change the guid when the interface changes.
 
-  Parameters left at their start value take the chosen scene's value; the start
+  Inputs and parameters never set (fmi2Set*) take the chosen scene's value; the start
   values are those of the built-in scene `paper`. After initialization the
   calculated parameters (scene_json, h, substep_max, ...) say what is in use.
 -->
@@ -68,15 +68,15 @@
   <ModelVariables>
     <!-- 1 .. 3: inputs, the forcing (paper section 2) -->
     <ScalarVariable name="frequency" valueReference="1" causality="input" variability="continuous"
-      description="Forcing frequency f; 0 stops the pump. Left at its start value until initialization: the scene's f.">
+      description="Forcing frequency f; 0 stops the pump. Not set before initialization: the scene's f (a value set wins, also the start value).">
       <Real unit="Hz" start="4" min="0" max="50"/>
     </ScalarVariable>
     <ScalarVariable name="amplitude" valueReference="2" causality="input" variability="continuous"
-      description="Compression depth a of the pumping section, 0 to the tube radius R (0.8 cm in the built-in scenes; see tube_radius). Left at its start value until initialization: the scene's a.">
+      description="Compression depth a of the pumping section, 0 to the tube radius R (0.8 cm in the built-in scenes; see tube_radius). Not set before initialization: the scene's a (a value set wins, also the start value).">
       <Real unit="cm" start="0.64" min="0" max="0.8"/>
     </ScalarVariable>
     <ScalarVariable name="duty" valueReference="3" causality="input" variability="continuous"
-      description="Compression duration as a fraction of the period, above 0 up to 1. Left at its start value until initialization: the scene's d.">
+      description="Compression duration as a fraction of the period, above 0 up to 1. Not set before initialization: the scene's d (a value set wins, also the start value).">
       <Real start="0.5" min="0" max="1"/>
     </ScalarVariable>
 
@@ -182,29 +182,29 @@
       <Integer/>
     </ScalarVariable>
 
-    <!-- 100 .. 111: parameters; left at their start value they keep the scene's value -->
+    <!-- 100 .. 111: parameters; a parameter never set keeps the scene's value -->
     <ScalarVariable name="scene" valueReference="100" causality="parameter" variability="fixed" initial="exact"
       description="The scene: a built-in name (paper, fast, circle), a JSON scene file in the FMU's resources folder (name with or without .json), or a path to a JSON scene file. paper is the default: fast is too coarse for quantitative flow.">
       <String start="paper"/>
     </ScalarVariable>
     <ScalarVariable name="mu" valueReference="101" causality="parameter" variability="fixed" initial="exact"
-      description="Dynamic viscosity of the fluid (left at its start value: the scene's)">
+      description="Dynamic viscosity of the fluid (not set: the scene's; a value set wins, also the start value)">
       <Real unit="g/(cm.s)" start="0.01" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="rho" valueReference="102" causality="parameter" variability="fixed" initial="exact"
-      description="Density of the fluid, above 0 (left at its start value: the scene's)">
+      description="Density of the fluid, above 0 (not set: the scene's; a value set wins, also the start value)">
       <Real unit="g/cm3" start="1" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="kappa_t" valueReference="103" causality="parameter" variability="fixed" initial="exact"
-      description="Tether stiffness of the wall and the pumping targets (left at its start value: the scene's)">
+      description="Tether stiffness of the wall and the pumping targets (not set: the scene's; a value set wins, also the start value)">
       <Real unit="dyne/cm3" start="2000" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="kappa_s" valueReference="104" causality="parameter" variability="fixed" initial="exact"
-      description="Stretching stiffness of the wall (left at its start value: the scene's)">
+      description="Stretching stiffness of the wall (not set: the scene's; a value set wins, also the start value)">
       <Real unit="g/s2" start="200" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="kappa_b" valueReference="105" causality="parameter" variability="fixed" initial="exact"
-      description="Bending coefficient of the wall (left at its start value: the scene's)">
+      description="Bending coefficient of the wall (not set: the scene's; a value set wins, also the start value)">
       <Real unit="g.cm2/s2" start="26.5" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="resolution" valueReference="106" causality="parameter" variability="fixed" initial="exact"
@@ -216,11 +216,11 @@
       <Real unit="s" start="0" min="0" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="scheme" valueReference="108" causality="parameter" variability="fixed" initial="exact"
-      description="Discrete gradient and divergence: volume_conserved (Peskin and Printz, the paper's) or typical (central differences) (left at its start value: the scene's)">
+      description="Discrete gradient and divergence: volume_conserved (Peskin and Printz, the paper's) or typical (central differences) (not set: the scene's; a value set wins, also the start value)">
       <String start="volume_conserved"/>
     </ScalarVariable>
     <ScalarVariable name="tracers" valueReference="109" causality="parameter" variability="fixed" initial="exact"
-      description="Tracers and the mixing diagnostics on (left false: the scene's setting)">
+      description="Tracers and the mixing diagnostics on (not set: the scene's setting)">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="threads" valueReference="110" causality="parameter" variability="fixed" initial="exact"
