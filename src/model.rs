@@ -519,8 +519,9 @@ impl FmiModel for TubePump {
         let run = self.run.as_ref().unwrap();
         let dt = run.scene.dt;
         let limit = max_substeps(run.nodes());
-        // Compare in floating point first: h/dt may not fit a u64.
-        if !(h / dt - 1e-9 <= limit as f64) {
+        // Compare in floating point first: h/dt may not fit a u64 (h is finite and
+        // > 0, checked by the generic layer; dt by the scene).
+        if h / dt - 1e-9 > limit as f64 {
             return Err(self.too_many_substeps(run, t, h, limit));
         }
         let run = self.run.as_mut().unwrap();
