@@ -117,17 +117,34 @@ pub struct LoopCycle {
     pub min_flow: f64,
     /// time with Q_loop < 0 so far in this cycle, s
     pub reverse_time: f64,
+    /// whether a step of this cycle has been seen (max and min hold its flow)
+    pub started: bool,
 }
 
 impl LoopCycle {
-    /// A fresh cycle: no extremes yet.
+    /// A fresh cycle: no extremes yet (finite placeholders, so that a state
+    /// reads back from JSON, which has no infinities).
     pub fn fresh(flow_integral: f64, hydraulic_work: f64) -> LoopCycle {
         LoopCycle {
             last_flow_integral: flow_integral,
             last_hydraulic_work: hydraulic_work,
-            max_flow: f64::NEG_INFINITY,
-            min_flow: f64::INFINITY,
+            max_flow: 0.0,
+            min_flow: 0.0,
             reverse_time: 0.0,
+            started: false,
+        }
+    }
+
+    /// Takes one step's loop flow into the cycle's extremes and reverse time.
+    pub fn record(&mut self, flow: f64, dt: f64) {
+        if self.started {
+            self.max_flow = self.max_flow.max(flow);
+            self.min_flow = self.min_flow.min(flow);
+        } else {
+            (self.max_flow, self.min_flow, self.started) = (flow, flow, true);
+        }
+        if flow < 0.0 {
+            self.reverse_time += dt;
         }
     }
 }

@@ -372,11 +372,7 @@ impl Simulation {
             l.mean_flow = l.flow_integral / d.t;
             l.hydraulic_power = l.dp * l.flow;
             l.hydraulic_work += dt * l.hydraulic_power;
-            lc.max_flow = lc.max_flow.max(l.flow);
-            lc.min_flow = lc.min_flow.min(l.flow);
-            if l.flow < 0.0 {
-                lc.reverse_time += dt;
-            }
+            lc.record(l.flow, dt);
             (l.baffle_dz_mean, l.baffle_dz_min, l.baffle_dz_max) = baffle::displacement(&self.structure.points, b);
             l.plane_flux_deviation = plane_flux_deviation(uz, self.grid.nx * self.grid.ny, self.grid.nz, h, l.flow, &mut self.plane_sums);
         }

@@ -230,7 +230,7 @@ mod tests {
 
     #[test]
     fn a_bad_set_names_the_key() {
-        let set = |k: &str, v: &str| Changes { set: vec![(k.into(), v.into())], refine: None };
+        let set = |k: &str, v: &str| Changes { set: vec![(k.into(), v.into())], refine: None, reference: false };
         let e = load_scene("fast", &set("d", "1.5")).unwrap_err();
         assert!(e.contains("`d`") && e.contains("d=1.5"), "{e}");
         let e = load_scene("fast", &set("bogus", "1")).unwrap_err();
@@ -240,7 +240,7 @@ mod tests {
 
     #[test]
     fn refine_two_puts_fast_on_the_paper_grid_after_the_sets() {
-        let c = Changes { set: vec![("frequency".into(), "2".into())], refine: Some(2.0) };
+        let c = Changes { set: vec![("frequency".into(), "2".into())], refine: Some(2.0), reference: false };
         let s = load_scene("fast", &c).unwrap();
         let p = Scene::paper();
         let (t, tp) = (s.tube().unwrap(), p.tube().unwrap());
