@@ -43,10 +43,10 @@
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="Hz"><BaseUnit s="-1"/></Unit>
     <Unit name="cm/s"><BaseUnit m="1" s="-1" factor="0.01"/></Unit>
-    <Unit name="cm3/s"><BaseUnit m="3" s="-1" factor="1e-06"/></Unit>
+    <Unit name="cm3/s"><BaseUnit m="3" s="-1" factor="1e-06"/><DisplayUnit name="mL/min" factor="60"/></Unit>
     <Unit name="g/cm3"><BaseUnit kg="1" m="-3" factor="1000"/></Unit>
     <Unit name="g/(cm.s)"><BaseUnit kg="1" m="-1" s="-1" factor="0.1"/></Unit>
-    <Unit name="dyne/cm2"><BaseUnit kg="1" m="-1" s="-2" factor="0.1"/></Unit>
+    <Unit name="dyne/cm2"><BaseUnit kg="1" m="-1" s="-2" factor="0.1"/><DisplayUnit name="mmHg" factor="0.000750061683"/><DisplayUnit name="Pa" factor="0.1"/></Unit>
     <Unit name="dyne/cm3"><BaseUnit kg="1" m="-2" s="-2" factor="10"/></Unit>
     <Unit name="g/s2"><BaseUnit kg="1" s="-2" factor="0.001"/></Unit>
     <Unit name="g.cm2/s2"><BaseUnit kg="1" m="2" s="-2" factor="1e-07"/></Unit>
@@ -289,6 +289,65 @@
       description="Axial position of station 5; 0 where the scene has fewer stations">
       <Real unit="cm"/>
     </ScalarVariable>
+
+    <!-- 4, 50 .. 61, 112: the sealed loop (METHOD.md section 9; docs/loop.md), appended so
+         the ModelStructure indices of the variables above stay as they were -->
+    <ScalarVariable name="pressure_head" valueReference="4" causality="input" variability="continuous"
+      description="Pressure head dp the pump works against (p at its outlet, +z, minus p at its inlet), a uniform body force -(dp/Lz) e_z: positive opposes the pump's forward flow. Only a scene with a baffle (paper_loop, fast_loop) takes a nonzero head; an open scene answers fmi2Discard. Range +-2e4 dyne/cm2 (about +-150 mmHg): arterial pressures a circulation model may hand over; the pump itself makes a few tens of dyne/cm2 (its shut-off head, docs/results.md). Not set before initialization: the scene's dp.">
+      <Real unit="dyne/cm2" displayUnit="mmHg" start="0" min="-20000" max="20000"/>
+    </ScalarVariable>
+    <ScalarVariable name="loop_flow" valueReference="50" causality="output" variability="continuous" initial="calculated"
+      description="Loop flow Q_loop = Lx Ly mean(u_z): the flow round the sealed loop, positive = +z through the tube (0 on an open scene)">
+      <Real unit="cm3/s" displayUnit="mL/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="mean_loop_flow" valueReference="51" causality="output" variability="continuous" initial="calculated"
+      description="(1/t) int_0^t Q_loop dt since the start">
+      <Real unit="cm3/s" displayUnit="mL/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_loop_flow" valueReference="52" causality="output" variability="continuous" initial="calculated"
+      description="Mean loop flow over the last complete forcing cycle (0 before the first): a point of the pump curve">
+      <Real unit="cm3/s" displayUnit="mL/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_max_loop_flow" valueReference="53" causality="output" variability="continuous" initial="calculated"
+      description="Largest loop flow over the last complete cycle">
+      <Real unit="cm3/s" displayUnit="mL/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_min_loop_flow" valueReference="54" causality="output" variability="continuous" initial="calculated"
+      description="Smallest loop flow over the last complete cycle">
+      <Real unit="cm3/s" displayUnit="mL/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_pulsatility_index" valueReference="55" causality="output" variability="continuous" initial="calculated"
+      description="Pulsatility index of the last complete cycle: (max - min)/mean of the loop flow (signed by the mean; 0 when the mean is 0)">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_reverse_fraction" valueReference="56" causality="output" variability="continuous" initial="calculated"
+      description="Fraction of the last complete cycle with reverse loop flow (Q_loop &lt; 0)">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="hydraulic_power" valueReference="57" causality="output" variability="continuous" initial="calculated"
+      description="Hydraulic power dp Q_loop of the last substep">
+      <Real unit="erg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="cycle_hydraulic_work" valueReference="58" causality="output" variability="continuous" initial="calculated"
+      description="Hydraulic work int dp Q_loop dt over the last complete cycle (compare cycle_work, the pumping tethers' work)">
+      <Real unit="erg"/>
+    </ScalarVariable>
+    <ScalarVariable name="baffle_displacement" valueReference="59" causality="output" variability="continuous" initial="calculated"
+      description="The baffle's mean z-displacement z - z_b (0 without a baffle): small against h when it acts as the rigid wall it must be">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="baffle_displacement_min" valueReference="60" causality="output" variability="continuous" initial="calculated"
+      description="The baffle's most negative z-displacement (towards -z)">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="baffle_displacement_max" valueReference="61" causality="output" variability="continuous" initial="calculated"
+      description="The baffle's most positive z-displacement (towards +z)">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <ScalarVariable name="kappa_bf" valueReference="112" causality="parameter" variability="fixed" initial="exact"
+      description="Tether stiffness of the baffle's points to their initial positions (scenes with a baffle only; setting it on an open scene is an error at initialization). Not set: the scene's (4e5, the rigid wall to within 2%, METHOD.md 9). Its explicit tethers' stable dt falls like kappa_bf^-1/2.">
+      <Real unit="dyne/cm3" start="400000" min="1" max="1e8"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -318,6 +377,18 @@
       <Unknown index="26" dependencies=""/> <!-- cycles -->
       <Unknown index="27" dependencies=""/> <!-- substeps -->
       <Unknown index="28" dependencies=""/> <!-- retries -->
+      <Unknown index="56" dependencies=""/> <!-- loop_flow -->
+      <Unknown index="57" dependencies=""/> <!-- mean_loop_flow -->
+      <Unknown index="58" dependencies=""/> <!-- cycle_loop_flow -->
+      <Unknown index="59" dependencies=""/> <!-- cycle_max_loop_flow -->
+      <Unknown index="60" dependencies=""/> <!-- cycle_min_loop_flow -->
+      <Unknown index="61" dependencies=""/> <!-- cycle_pulsatility_index -->
+      <Unknown index="62" dependencies=""/> <!-- cycle_reverse_fraction -->
+      <Unknown index="63" dependencies=""/> <!-- hydraulic_power -->
+      <Unknown index="64" dependencies=""/> <!-- cycle_hydraulic_work -->
+      <Unknown index="65" dependencies=""/> <!-- baffle_displacement -->
+      <Unknown index="66" dependencies=""/> <!-- baffle_displacement_min -->
+      <Unknown index="67" dependencies=""/> <!-- baffle_displacement_max -->
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/> <!-- net_flow -->
@@ -359,6 +430,18 @@
       <Unknown index="52"/> <!-- station_z_3 -->
       <Unknown index="53"/> <!-- station_z_4 -->
       <Unknown index="54"/> <!-- station_z_5 -->
+      <Unknown index="56"/> <!-- loop_flow -->
+      <Unknown index="57"/> <!-- mean_loop_flow -->
+      <Unknown index="58"/> <!-- cycle_loop_flow -->
+      <Unknown index="59"/> <!-- cycle_max_loop_flow -->
+      <Unknown index="60"/> <!-- cycle_min_loop_flow -->
+      <Unknown index="61"/> <!-- cycle_pulsatility_index -->
+      <Unknown index="62"/> <!-- cycle_reverse_fraction -->
+      <Unknown index="63"/> <!-- hydraulic_power -->
+      <Unknown index="64"/> <!-- cycle_hydraulic_work -->
+      <Unknown index="65"/> <!-- baffle_displacement -->
+      <Unknown index="66"/> <!-- baffle_displacement_min -->
+      <Unknown index="67"/> <!-- baffle_displacement_max -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

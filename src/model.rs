@@ -120,7 +120,7 @@ const INPUTS: [Var; 3] = [Var::Frequency, Var::Amplitude, Var::Duty];
 
 /// The parameters that override a scene key when the user set them, and the key.
 /// (`resolution` and `dt` have rules of their own, `scene` is the scene.)
-const SCENE_KEYS: [(Var, &str); 8] = [
+const SCENE_KEYS: [(Var, &str); 9] = [
     (Var::Mu, "mu"),
     (Var::Rho, "rho"),
     (Var::KappaT, "kappa_t"),
@@ -129,6 +129,7 @@ const SCENE_KEYS: [(Var, &str); 8] = [
     (Var::Scheme, "scheme"),
     (Var::Tracers, "mixing"),
     (Var::Threads, "threads"),
+    (Var::KappaBf, "kappa_bf"),
 ];
 
 /// A value as the text `Scene::set` reads (JSON numbers in Rust's exact form).
@@ -150,6 +151,7 @@ fn variable_of_key(key: &str) -> String {
         "f" => "frequency".into(),
         "a" => "amplitude".into(),
         "d" => "duty".into(),
+        "dp" => "pressure_head".into(),
         k if table::VARIABLES.iter().any(|v| v.name == k) => k.into(),
         k => format!("scene key {k}"),
     }
@@ -274,6 +276,15 @@ pub fn effective_scene(settings: &Settings, resources: Option<&Path>) -> Result<
         .check_forcing(f, a, d)
         .map_err(|e| ModelError::error(format!("{} (scene {})", describe(&e), short(&scene.name))))?;
     scene.put_forcing(f, a, d);
+    // the head: the user's where set (a scene without a baffle takes only 0)
+    if set(Var::PressureHead) {
+        scene
+            .check_pressure_head(v.pressure_head)
+            .map_err(|e| ModelError::error(format!("{} (scene {})", describe(&e), short(&scene.name))))?;
+        if scene.baffle().is_some() {
+            scene.parts.load.get_or_insert_with(Default::default).dp = v.pressure_head;
+        }
+    }
     Ok(scene)
 }
 
@@ -382,6 +393,7 @@ impl TubePump {
             // Inputs left to the scene now read the scene's values.
             let v = &mut self.settings.values;
             (v.frequency, v.amplitude, v.duty) = scene.forcing();
+            v.pressure_head = scene.pressure_head();
             self.time = self.start_time;
             self.last = LastStep::default();
             self.run = Some(Run { step_start: sim.save_state(), sim, scene, built_from: self.settings.clone() });
@@ -492,6 +504,17 @@ impl FmiModel for TubePump {
                             run.scene.check_forcing(f[0], f[1], f[2]).map_err(|e| ModelError::discard(describe(&e)))?;
                         }
                     }
+                    if let (Var::PressureHead, Value::Real(x)) = (var, value) {
+                        // A nonzero head needs the baffle: against the scene in use, or
+                        // before there is one the scene the settings name.
+                        let scene = match self.run.as_ref().filter(|r| r.built_from.builds_like(&self.settings)) {
+                            Some(run) => Some(run.scene.clone()),
+                            None => resolve_scene(&self.settings.values.scene, self.resources.as_deref()).ok(),
+                        };
+                        if let Some(scene) = scene {
+                            scene.check_pressure_head(*x).map_err(|e| ModelError::discard(describe(&e)))?;
+                        }
+                    }
                     self.settings.values.store(var, value.clone()).map_err(ModelError::error)?;
                     self.settings.user_set.add(var);
                     Ok(())
@@ -555,6 +578,13 @@ impl FmiModel for TubePump {
             if [f, a, d] != target {
                 // The inputs hold over the communication step (canInterpolateInputs=false).
                 if let Err(e) = run.sim.set_forcing(target[0], target[1], target[2]) {
+                    run.sim.restore_state(start).ok();
+                    return Err(ModelError::discard(format!("{}; the FMU stays at t = {} s", describe(&e), num(t))));
+                }
+            }
+            let dp = self.settings.values.pressure_head;
+            if run.sim.pressure_head() != dp {
+                if let Err(e) = run.sim.set_pressure_head(dp) {
                     run.sim.restore_state(start).ok();
                     return Err(ModelError::discard(format!("{}; the FMU stays at t = {} s", describe(&e), num(t))));
                 }
