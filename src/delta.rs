@@ -143,12 +143,22 @@ unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force:
 }
 }
 
-/// Spreading in parallel without races or per-thread grids: points are sorted
-/// into blocks of `BLOCK` planes by their stencil's first plane; a stencil spans
-/// 4 planes, so a block's points touch only its own and the next block, and all
-/// even blocks (then all odd ones, then a leftover last block when the count is
-/// odd) can be spread at once. Each node receives its contributions in the same
-/// order whatever the number of threads, so results are bit-identical.
+/// Spreading in parallel without races or per-thread grids: the planes
+/// across the `axis` direction are cut into blocks of `BLOCK` planes, the last
+/// block taking the remainder (`BLOCK` to `2 BLOCK - 1` planes), and points are
+/// sorted into blocks by their stencil's first plane. A stencil spans 4
+/// planes, so a block's points touch its own planes and the 3 after them
+/// (periodically), which lie in the next block since no block is shorter than
+/// 3 planes; two blocks that are not neighbours (cyclically) then touch
+/// disjoint nodes. All even blocks are spread at once, then all odd ones, then,
+/// when the count is odd, the last block alone (it neighbours block 0 across
+/// the wrap). Each node receives its contributions in the same order whatever
+/// the number of threads, so results are bit-identical.
+///
+/// (Blocks of exactly `BLOCK` planes with a short last one were not disjoint:
+/// with N mod 8 = 5 or 6 planes, a last block of 1 or 2 planes let the
+/// stencils of block nblocks - 2 reach across the wrap into block 0, both of
+/// the even colour: a data race.)
 pub struct Spreader {
     /// 0 (x) or 2 (z): the direction the blocks cut
     axis: usize,
@@ -165,7 +175,7 @@ impl Spreader {
     pub fn new(grid: &Grid, points: usize, threads: usize) -> Spreader {
         let axis = if grid.nz >= 4 * BLOCK { 2 } else { 0 };
         let n = if axis == 2 { grid.nz } else { grid.nx };
-        let nblocks = n.div_ceil(BLOCK);
+        let nblocks = (n / BLOCK).max(1);
         Spreader {
             axis,
             nblocks,
@@ -176,11 +186,25 @@ impl Spreader {
         }
     }
 
+    /// The block of plane `p` (every block `BLOCK` planes, the last the rest).
+    #[inline]
+    fn block_of(&self, p: usize) -> usize {
+        (p / BLOCK).min(self.nblocks - 1)
+    }
+
+    /// The phases of the spreading, in order: each is (first block, count),
+    /// the blocks first, first + 2, ..., first + 2 (count - 1), spread at once.
+    fn phases(&self) -> [(usize, usize); 3] {
+        let paired = self.nblocks - self.nblocks % 2;
+        [(0, paired / 2), (1, paired / 2), (self.nblocks - 1, self.nblocks - paired)]
+    }
+
     /// Spreads point forces onto the grid, adding to `f`:
     /// f(x) += sum_k F_k w_k delta_h(x - X_k)  (dyne/cm^3), in the block order
     /// (the same for any thread count).
     pub fn spread(&mut self, grid: &Grid, stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &mut ForceDensity) {
-        let first = |s: &Stencil| (if self.axis == 2 { s.iz[0] } else { s.ix[0] }) as usize / BLOCK;
+        let axis = self.axis;
+        let first = |s: &Stencil| (if axis == 2 { s.iz[0] } else { s.ix[0] }) as usize;
         // counting sort of the points by block (stable: point order within a block)
         // and the z lines the points touch, marked here, once, in this
         // sequential pass: marked from the spreading threads, the flags'
@@ -189,7 +213,8 @@ impl Spreader {
         self.fill.iter_mut().for_each(|c| *c = 0);
         let marks = f.marks_mut();
         for s in stencils {
-            self.fill[first(s)] += 1;
+            let b = self.block_of(first(s));
+            self.fill[b] += 1;
             for a in 0..4 {
                 let row = s.ix[a] as usize * grid.ny;
                 for b in 0..4 {
@@ -203,7 +228,7 @@ impl Spreader {
             self.fill[b] = self.start[b];
         }
         for (k, s) in stencils.iter().enumerate() {
-            let b = first(s);
+            let b = self.block_of(first(s));
             self.order[self.fill[b] as usize] = k as u32;
             self.fill[b] += 1;
         }
@@ -211,22 +236,17 @@ impl Spreader {
         let (start, order) = (&self.start, &self.order);
         let block = |b: usize| {
             let points = &order[start[b] as usize..start[b + 1] as usize];
-            // SAFETY: blocks of one colour touch disjoint nodes
+            // SAFETY: the blocks of one phase are not neighbours, so they
+            // touch disjoint nodes (see the type's doc; a test checks it)
             unsafe { spread_points(grid, points, stencils, force, weight, &out) };
         };
-        // even blocks 0, 2, ..., then odd ones, then a leftover last block
-        // when the count is odd (it would touch block 0 across the wrap)
-        let paired = self.nblocks - self.nblocks % 2;
-        for parity in 0..2 {
-            let count = paired / 2;
-            if self.threads > 1 && self.nblocks >= 4 {
-                (0..count).into_par_iter().for_each(|m| block(2 * m + parity));
+        let parallel = self.threads > 1 && self.nblocks >= 4;
+        for (first_block, count) in self.phases() {
+            if parallel && count > 1 {
+                (0..count).into_par_iter().for_each(|m| block(first_block + 2 * m));
             } else {
-                (0..count).for_each(|m| block(2 * m + parity));
+                (0..count).for_each(|m| block(first_block + 2 * m));
             }
-        }
-        if paired < self.nblocks {
-            block(self.nblocks - 1);
         }
     }
 }
@@ -353,5 +373,97 @@ mod tests {
         let total: f64 = f[2].iter().sum::<f64>() * grid.cell_volume();
         let want: f64 = (0..50).map(|k| force[k][2] * weight[k]).sum();
         assert!((total - want).abs() < 1e-13);
+    }
+
+    /// A grid cut by the spreader into `n` planes along x (`axis_z`: along z).
+    fn cut_grid(n: usize, axis_z: bool) -> Grid {
+        if axis_z {
+            assert!(n >= 4 * BLOCK, "the spreader cuts z only from {} planes", 4 * BLOCK);
+            Grid::new(8, 8, n, 0.25)
+        } else {
+            Grid::new(n, 8, 8, 0.25)
+        }
+    }
+
+    #[test]
+    fn blocks_of_one_phase_touch_disjoint_planes_across_the_wrap() {
+        // every first plane a stencil can have, each at three offsets in the
+        // cell; the planes a block's points touch are those of their stencils
+        for axis_z in [false, true] {
+            for n in 1..=80 {
+                if axis_z && n < 4 * BLOCK {
+                    continue;
+                }
+                let grid = cut_grid(n, axis_z);
+                let sp = Spreader::new(&grid, 0, 2);
+                assert_eq!(sp.axis, if axis_z { 2 } else { 0 }, "n = {n}");
+                let mut touched = vec![vec![false; n]; sp.nblocks];
+                for p in 0..n {
+                    for r in [0.0, 0.5, 0.999] {
+                        let c = (p as f64 + 1.0 + r) * grid.h;
+                        let st = Stencil::at(&grid, &if axis_z { [0.3, 0.3, c] } else { [c, 0.3, 0.3] });
+                        let (nodes, first) = if axis_z { (st.iz, st.iz[0]) } else { (st.ix, st.ix[0]) };
+                        assert_eq!(first as usize, p);
+                        for q in nodes {
+                            touched[sp.block_of(p)][q as usize] = true;
+                        }
+                    }
+                }
+                let mut seen = vec![0usize; sp.nblocks];
+                for (first, count) in sp.phases() {
+                    let blocks: Vec<usize> = (0..count).map(|m| first + 2 * m).collect();
+                    for &b in &blocks {
+                        seen[b] += 1;
+                    }
+                    for (i, &a) in blocks.iter().enumerate() {
+                        for &b in &blocks[i + 1..] {
+                            let shared: Vec<usize> = (0..n).filter(|&q| touched[a][q] && touched[b][q]).collect();
+                            assert!(shared.is_empty(), "n = {n}: blocks {a} and {b} of one phase both touch planes {shared:?}");
+                        }
+                    }
+                }
+                assert!(seen.iter().all(|&c| c == 1), "n = {n}: every block spread once, got {seen:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn spreading_with_one_and_two_threads_is_bit_identical_for_every_plane_count() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let mut seed = 987654321u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // many points, half of them crowding the periodic wrap (within 3 h of
+        // x = 0 or z = 0), so that the blocks of a phase do run at the same time
+        let np = 20_000;
+        for axis_z in [false, true] {
+            for n in 8..=40 {
+                if axis_z && n < 4 * BLOCK {
+                    continue;
+                }
+                let grid = cut_grid(n, axis_z);
+                let mut coord = |len: f64| if rnd() < 0.5 { rnd() * len * 1.5 - 0.2 } else { (rnd() * 6.0 - 3.0) * grid.h };
+                let points: Vec<[f64; 3]> = (0..np).map(|_| [coord(grid.lx), coord(grid.ly), coord(grid.lz)]).collect();
+                let force: Vec<[f64; 3]> = (0..np).map(|_| [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]).collect();
+                let weight: Vec<f64> = (0..np).map(|_| 0.01 + rnd() * 0.02).collect();
+                let mut st = Vec::new();
+                compute_stencils(&grid, &points, &mut st);
+                let mut one = ForceDensity::new(&grid);
+                Spreader::new(&grid, np, 1).spread(&grid, &st, &force, &weight, &mut one);
+                for round in 0..5 {
+                    let mut two = ForceDensity::new(&grid);
+                    let mut sp = Spreader::new(&grid, np, 2);
+                    pool.install(|| sp.spread(&grid, &st, &force, &weight, &mut two));
+                    for c in 0..3 {
+                        let (a, b) = (one.components()[c], two.components()[c]);
+                        if let Some(i) = (0..a.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
+                            panic!("n = {n} ({}), round {round}: component {c} node {i}: {:e} on one thread, {:e} on two", if axis_z { "z" } else { "x" }, a[i], b[i]);
+                        }
+                    }
+                }
+            }
+        }
     }
 }
