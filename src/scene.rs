@@ -568,8 +568,8 @@ mod tests {
 
     #[test]
     fn reference_scene_keys_are_accepted() {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference/golden.json"));
-        let Ok(text) = text else { return };
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden.json"));
+        let text = text.expect("tests/data/golden.json (the reference cases) is missing");
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         for (_, case) in v["cases"].as_object().unwrap() {
             Scene::from_json(&case["scene"].to_string()).unwrap();

@@ -1,16 +1,19 @@
-//! The cases of `shared/reference/golden.json`: values from an independent
-//! implementation of METHOD.md after a fixed number of steps from rest, matched
-//! to 1e-9 relative (issue 2, item 10).
+//! The cases of `tests/data/golden.json` (a copy of `shared/reference/golden.json`,
+//! kept in the repository so that a clean clone anywhere runs it): values from an
+//! independent implementation of METHOD.md after a fixed number of steps from
+//! rest, matched to 1e-9 relative (issue 2, item 10). A missing or unreadable
+//! file fails the test; it is never skipped.
 
 use serde_json::Value;
 use tubepump::{Scene, Simulation};
 
 const REL: f64 = 1e-9;
 
-fn golden() -> Option<Value> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference/golden.json");
-    let text = std::fs::read_to_string(path).ok()?;
-    Some(serde_json::from_str(&text).expect("golden.json is JSON"))
+const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden.json");
+
+fn golden() -> Value {
+    let text = std::fs::read_to_string(GOLDEN).unwrap_or_else(|e| panic!("{GOLDEN}: {e}: the golden test cannot run"));
+    serde_json::from_str(&text).expect("golden.json is JSON")
 }
 
 /// Relative error, against the larger of |want| and `floor` (for values near 0).
@@ -113,9 +116,8 @@ fn run_case(name: &str, case: &Value) -> Check {
 
 #[test]
 fn golden_cases_match_the_independent_implementation() {
-    let Some(g) = golden() else {
-        panic!("../shared/reference/golden.json is missing: the golden test cannot run");
-    };
+    let g = golden();
+    assert!(!g["cases"].as_object().expect("golden.json has `cases`").is_empty(), "{GOLDEN} has no cases");
     let mut all = Vec::new();
     for (name, case) in g["cases"].as_object().unwrap() {
         let c = run_case(name, case);
