@@ -43,10 +43,14 @@ fn velocity_stays_discretely_divergence_free_in_a_pumped_run() {
 }
 
 /// A pumped `fast` run of 2 s (8 cycles at 4 Hz): finite, and the mean flux over
-/// the last complete cycle agrees at the five stations to within 10% of the
-/// stroke's peak flux. `fast` leaks through the squeezed wall (the lumen there is
-/// narrower than a grid cell; see docs/results.md), so the tolerance is loose;
-/// it still fails if the stations disagree by as much as the stroke itself.
+/// the last complete cycle agrees between the stations on one side of the pump.
+/// `fast` leaks through the squeezed wall (at full compression the lumen at the
+/// pump, R - a = 0.16 cm, is narrower than a grid cell; see docs/results.md), so
+/// across the pump (z = 14 to 16) the stations do not agree: the two left of it
+/// (z = 12, 14) read about -0.4 cm^3/s, the three right of it (z = 16, 18, 20)
+/// about +0.7. On each side the stations must have one sign and agree to 30 %
+/// of their mean (signed values: a station of the other sign fails), and the
+/// leak across the pump must stay below a tenth of the stroke's peak flux.
 #[test]
 fn pumped_fast_run_stays_finite_and_stations_agree_over_a_cycle() {
     let mut c = sim(Scene::fast());
@@ -59,11 +63,20 @@ fn pumped_fast_run_stays_finite_and_stations_agree_over_a_cycle() {
     }
     let d = c.diagnostics();
     assert_eq!(d.cycles, 8);
-    let lo = d.cycle_mean_flux.iter().cloned().fold(f64::INFINITY, f64::min);
-    let hi = d.cycle_mean_flux.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    println!("cycle means {:?}, spread {:.3}, peak flux {peak:.3}", d.cycle_mean_flux, hi - lo);
+    let q = &d.cycle_mean_flux;
+    println!("cycle means {q:?}, peak flux {peak:.3}");
     assert!(peak > 1.0, "the pump should move fluid (peak {peak})");
-    assert!(hi - lo <= 0.1 * peak, "stations disagree by {} cm^3/s (peak flux {peak})", hi - lo);
+    // stations z = 12, 14, 16, 18, 20 cm; the pump spans z = 14 to 16
+    assert_eq!(c.scene().n_stations, 5);
+    for (side, stations) in [("left of the pump", &q[0..2]), ("right of the pump", &q[2..5])] {
+        let mean = stations.iter().sum::<f64>() / stations.len() as f64;
+        let lo = stations.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = stations.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        assert!(lo * hi > 0.0, "stations {side} have opposite signs: {stations:?}");
+        assert!(hi - lo <= 0.3 * mean.abs(), "stations {side} disagree: {stations:?} (spread {}, mean {mean})", hi - lo);
+    }
+    let leak = (q[2..5].iter().sum::<f64>() / 3.0 - q[0..2].iter().sum::<f64>() / 2.0).abs();
+    assert!(leak <= 0.1 * peak, "the flow changes across the pump by {leak} cm^3/s (peak flux {peak})");
     assert!(d.wall_displacement.abs() < 0.64 && d.volume_change.abs() < 0.5);
 }
 
