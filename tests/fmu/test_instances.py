@@ -63,11 +63,13 @@ def test_instances_stepped_from_different_threads_are_independent(slave, core_re
 
 
 def test_an_instance_with_several_threads_gives_the_same_results(slave, core_ready):
+    # threads = 2 explicitly: threads = 0 runs a grid as small as `fast`'s on one
     one = slave("one-thread")
     one.initialize(scene="fast", threads=1)
-    many = slave("all-threads")
-    many.initialize(scene="fast")  # threads 0: all cores
+    two = slave("two-threads")
+    two.initialize(scene="fast", threads=2)
     for _ in range(5):
         one.step(0.02)
-        many.step(0.02)
-    assert one.outputs() == many.outputs()
+        two.step(0.02)
+    assert one.outputs() == two.outputs()
+    assert one.outputs()["max_abs_u"] > 0  # the fluid moved: the equal values are not both zero
