@@ -2,7 +2,10 @@
 //!
 //!     tubepump scene fast --set frequency=2.45 > scene.json
 //!     tubepump run --scene scene.json --t-end 5 --save-state state.json
-//!     cargo run --release --example vtk_export -- scene.json state.json out/
+//!     cargo run --release --features vtk --example vtk_export -- scene.json state.json out/
+//!
+//! (VTK output is the cargo feature `vtk`, off by default; without it cargo
+//! refuses this example and says which feature to enable.)
 //!
 //! writes out/wall.vtk (the tube wall as quads, with the inward displacement),
 //! out/velocity.vtk (u on the grid as structured points) and, when the scene

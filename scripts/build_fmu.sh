@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/system_deps.sh
-cargo build --release --lib
+# The library alone, without the CLI's dependencies (feature `cli`: clap, indicatif)
+cargo build --release --lib --no-default-features
 
 stage=build/fmu
 rm -rf "$stage" build/TubePump.fmu
@@ -15,7 +16,7 @@ cp modelDescription/modelDescription.xml "$stage/"
 # The debug info stays in target/; the FMU gets the code and the symbols.
 cp target/release/libtubepump.so "$stage/binaries/linux64/TubePump.so"
 strip --strip-debug "$stage/binaries/linux64/TubePump.so" 2>/dev/null || true
-cargo run --release --quiet --example fmu_resources -- "$stage/resources"
+cargo run --release --quiet --no-default-features --example fmu_resources -- "$stage/resources"
 python3 scripts/gen_docs.py modelDescription/modelDescription.xml > "$stage/documentation/index.html"
 (cd "$stage" && zip -q -r -X ../TubePump.fmu modelDescription.xml binaries resources documentation)
 echo "built build/TubePump.fmu ($(du -h build/TubePump.fmu | cut -f1))"

@@ -8,5 +8,10 @@ cd "$(dirname "$0")/.."
 bash scripts/system_deps.sh
 bash scripts/build_fmu.sh
 cargo test --release
+# VTK output is the default-off feature `vtk`: its tests run with it
+cargo test --release --features vtk --lib vtk
+# TODO(lead): enable both after the merge and the final `cargo fmt` of the crate
+# cargo fmt --check
+# cargo clippy --all-targets -- -D warnings
 bash scripts/setup_venv.sh
 .venv/bin/python -m pytest -q tests/fmu "$@"

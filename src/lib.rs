@@ -21,6 +21,8 @@ pub mod scene;
 pub mod simulation;
 pub mod state;
 pub mod structure;
+/// VTK output, with the `vtk` feature (`cargo build --release --features vtk`)
+#[cfg(feature = "vtk")]
 pub mod vtk;
 
 pub use diagnostics::Diagnostics;

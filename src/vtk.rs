@@ -1,6 +1,8 @@
 //! VTK output of the wall, the tracers and the velocity field, for ParaView
-//! (legacy `.vtk` files written with the `vtkio` crate). Only written when
-//! asked: `cargo run --release --example vtk_export -- SCENE STATE.json DIR`
+//! (legacy `.vtk` files written with the `vtkio` crate). Compiled only with the
+//! cargo feature `vtk` (off by default: vtkio 0.6 pulls in nom 3, which every
+//! build warns "will be rejected by a future version of Rust"). Only written when
+//! asked: `cargo run --release --features vtk --example vtk_export -- SCENE STATE.json DIR`
 //! turns a `tubepump run --save-state` file into `DIR/wall.vtk`,
 //! `DIR/velocity.vtk` and (with tracers) `DIR/tracers.vtk`.
 
@@ -146,4 +148,68 @@ pub fn write_state(dir: &Path, scene: &Scene, state: &State) -> Result<(), Error
         export(cloud(&state.tracers), &dir.join("tracers.vtk"))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn polys(v: &Vtk) -> (u32, Vec<u32>, Vec<Attribute>) {
+        let DataSet::PolyData { pieces, .. } = &v.data else { panic!("not poly data") };
+        let Piece::Inline(p) = &pieces[0] else { panic!("not inline") };
+        let Some(VertexNumbers::Legacy { num_cells, vertices }) = &p.polys else { panic!("no polygons") };
+        (*num_cells, vertices.clone(), p.data.point.clone())
+    }
+
+    #[test]
+    fn wall_is_one_quad_per_cell_periodic_in_the_hoop_with_the_inward_displacement() {
+        // 2 rings of 3 points at radius 0.9 around the axis (0, 0) of a tube of radius 1
+        let pts: Vec<[f64; 3]> = (0..2)
+            .flat_map(|k1| {
+                (0..3).map(move |k2| {
+                    let t = k2 as f64 * 2.0 * std::f64::consts::PI / 3.0;
+                    [0.9 * t.cos(), 0.9 * t.sin(), k1 as f64]
+                })
+            })
+            .collect();
+        let (n, v, point) = polys(&wall(&pts, 3, 2, Some(([0.0, 0.0], 1.0))));
+        assert_eq!(n, 3);
+        assert_eq!(v, [4, 0, 3, 4, 1, 4, 1, 4, 5, 2, 4, 2, 5, 3, 0]);
+        let Attribute::DataArray(DataArray { name, data: IOBuffer::F64(d), .. }) = &point[0] else { panic!("no displacement") };
+        assert_eq!(name, "displacement");
+        assert!(d.len() == 6 && d.iter().all(|x| (x - 0.1).abs() < 1e-12), "{d:?}");
+        // a circle (m2 = 1) is one closed polygon
+        let (n, v, _) = polys(&wall(&pts[..3], 3, 1, None));
+        assert_eq!((n, v), (1, vec![3, 0, 1, 2]));
+    }
+
+    #[test]
+    fn velocity_is_reordered_x_fastest() {
+        let (nx, ny, nz) = (2, 3, 4);
+        let u: [Vec<f64>; 3] = std::array::from_fn(|c| (0..nx * ny * nz).map(|n| (10 * n + c) as f64).collect());
+        let v = velocity(nx, ny, nz, 0.5, [&u[0], &u[1], &u[2]]);
+        let DataSet::ImageData { pieces, spacing, .. } = &v.data else { panic!("not image data") };
+        assert_eq!(*spacing, [0.5; 3]);
+        let Piece::Inline(p) = &pieces[0] else { panic!("not inline") };
+        let Attribute::DataArray(DataArray { data: IOBuffer::F64(d), .. }) = &p.data.point[0] else { panic!("no u") };
+        // VTK's node m = i + nx (j + ny k) holds the core's (i ny + j) nz + k
+        for (i, j, k) in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 2, 3), (0, 2, 1)] {
+            let (m, n) = (i + nx * (j + ny * k), (i * ny + j) * nz + k);
+            assert_eq!(&d[3 * m..3 * m + 3], &[u[0][n], u[1][n], u[2][n]], "node {i},{j},{k}");
+        }
+    }
+
+    #[test]
+    fn a_state_is_written_as_files_that_read_back() {
+        let scene = Scene::builtin("fast").unwrap();
+        let state = crate::Simulation::new(Scene { threads: 1, ..scene.clone() }).unwrap().save_state();
+        let dir = std::env::temp_dir().join(format!("tubepump-vtk-test-{}", std::process::id()));
+        write_state(&dir, &scene, &state).unwrap();
+        let back = Vtk::import(dir.join("wall.vtk")).unwrap();
+        let (n, _, _) = polys(&back);
+        assert_eq!(n as usize, (scene.m2 - 1) * scene.m1);
+        assert!(dir.join("velocity.vtk").metadata().unwrap().len() as usize > 3 * 8 * state.nx * state.ny * state.nz);
+        assert!(!dir.join("tracers.vtk").exists(), "no tracers, no tracers.vtk");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

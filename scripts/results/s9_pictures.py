@@ -7,7 +7,7 @@ files of the wall, the tracers and the velocity that ParaView opens.
 
 The snapshots come from `tubepump run --save-state` on the `fast` scene with
 mixing tracers (the FMU does not output points), chained with
---restore-state; the VTK files from `cargo run --release --example vtk_export`.
+--restore-state; the VTK files from `cargo run --release --features vtk --example vtk_export`.
 Writes docs/results/fig8_*.png, docs/results/snapshots_*.png and
 docs/results/vtk/<case>/*.vtk (the last snapshot of each case)."""
 import json
@@ -109,7 +109,7 @@ def snapshots(t_snaps):
         out = vtkdir / case
         if case in ("f4", "f2.45") and not (out / "wall.vtk").exists():  # two cases: 1.1 MB each
             exe = C.ROOT / "target" / "release" / "examples" / "vtk_export"
-            cmd = [str(exe)] if exe.exists() else ["cargo", "run", "--release", "--quiet", "--example", "vtk_export", "--"]
+            cmd = [str(exe)] if exe.exists() else ["cargo", "run", "--release", "--quiet", "--features", "vtk", "--example", "vtk_export", "--"]
             r = subprocess.run(cmd + [sc, str(prev), str(out)], cwd=C.ROOT, capture_output=True, text=True)
             print(r.stdout.strip(), r.stderr.strip()[-500:])
 

@@ -8,4 +8,4 @@ bash scripts/setup_venv.sh
 .venv/bin/python -m pip install --quiet -r scripts/results/requirements.txt
 [ -f build/TubePump.fmu ] || bash scripts/build_fmu.sh
 [ -x target/release/tubepump ] || cargo build --release --bins
-[ -x target/release/examples/vtk_export ] || cargo build --release --example vtk_export
+[ -x target/release/examples/vtk_export ] || cargo build --release --features vtk --example vtk_export
