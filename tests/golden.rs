@@ -32,7 +32,8 @@ impl Check {
         self.worst = self.worst.max(e);
         let line = format!("{what}: got {got:.17e}, want {want:.17e}, rel {e:.2e}");
         println!("{line}");
-        if !(e <= REL) {
+        // (a NaN fails too)
+        if e.is_nan() || e > REL {
             self.failures.push(line);
         }
     }

@@ -149,8 +149,8 @@ mod tests {
                         advect_line(&grid, Neighbours::of(&grid, i, j), &u, &mut out);
                         for k in 0..nz {
                             let want = reference(&grid, &u, i, j, k);
-                            for c in 0..3 {
-                                let got = out[c][k];
+                            for (c, out) in out.iter().enumerate() {
+                                let got = out[k];
                                 if exact {
                                     assert_eq!(got.to_bits(), want[c].to_bits(), "h={h} nz={nz} ({i},{j},{k}) c={c}");
                                 } else {

@@ -328,11 +328,11 @@ impl FluidSolver {
                         forward_z(r2c, &mut p.line[c], &mut p.tile[c][o..o + nzc], &mut p.real_scratch);
                     }
                 }
-                for c in 0..3 {
-                    let tile = &p.tile[c][..(g1 - g0) * nzc];
+                for (tile, spec) in p.tile.iter().zip(&spec) {
+                    let tile = &tile[..(g1 - g0) * nzc];
                     for kz in 0..nzc {
                         // SAFETY: indices kz*nxy + l with l in this part's lines
-                        let row = unsafe { spec[c].slice(kz * nxy + g0..kz * nxy + g1) };
+                        let row = unsafe { spec.slice(kz * nxy + g0..kz * nxy + g1) };
                         for (l, v) in row.iter_mut().enumerate() {
                             // SAFETY: l < g1 - g0 and kz < nzc, inside `tile`
                             *v = unsafe { *tile.get_unchecked(l * nzc + kz) };
@@ -670,7 +670,7 @@ fn inverse_z(plan: &Option<Arc<dyn ComplexToReal<f64>>>, spec: &mut [Complex64],
     // (after the x/y inverses they are rounding, not exactly zero).
     spec[0].im = 0.0;
     let nz = out.len();
-    if nz % 2 == 0 {
+    if nz.is_multiple_of(2) {
         spec[nz / 2].im = 0.0;
     }
     match plan {
@@ -738,8 +738,8 @@ mod tests {
             pool.install(|| solver.step(&mut v, &mut f, 0.01));
             results.push(v);
         }
-        for c in 0..3 {
-            assert!(results[0][c].iter().zip(&results[1][c]).all(|(a, b)| a.to_bits() == b.to_bits()));
+        for (a, b) in results[0].iter().zip(&results[1]) {
+            assert!(a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
     }
 

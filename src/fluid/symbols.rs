@@ -57,7 +57,7 @@ impl Symbols {
             for m in 0..modes[q] {
                 let mm = signed_mode(m, n[q]);
                 let theta = 2.0 * PI * mm as f64 / n[q] as f64;
-                let nyquist = n[q] % 2 == 0 && mm.unsigned_abs() as usize == n[q] / 2;
+                let nyquist = n[q].is_multiple_of(2) && mm.unsigned_abs() as usize == n[q] / 2;
                 let s = (0.5 * theta).sin();
                 lam.push(4.0 / (h * h) * s * s);
                 // Exact zeros: a leftover sin(pi) ~ 1e-16 would still project.
