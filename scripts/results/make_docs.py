@@ -1,11 +1,17 @@
 """Renders docs/results.md and docs/stability.md from their templates in
 scripts/results/ (results_template.md, stability_template.md): every line
 `{{include NAME}}` is replaced by docs/results/NAME (a markdown table a study
-wrote), so the documents always show the tables on disk.
+wrote, or a summary that summaries.py computes from the saved CSVs, rebuilt
+here first), so the documents always show the tables and numbers on disk.
+Nothing is simulated: the pages regenerate whole from docs/results/.
 
-    .venv/bin/python scripts/results/make_docs.py"""
+    python3 scripts/results/make_docs.py"""
 import pathlib
 import re
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+import summaries
 
 HERE = pathlib.Path(__file__).parent
 ROOT = HERE.parents[1]
@@ -24,5 +30,6 @@ def render(template, out):
 
 
 if __name__ == "__main__":
+    summaries.write_all()
     render("results_template.md", "results.md")
     render("stability_template.md", "stability.md")

@@ -14,13 +14,17 @@ the scene's dt (0.001 s), so the station integrals take every step (a first
 attempt sampled Q every 4 steps: after 2-3 s its right-end mean differed from
 the FMU's own integral mean_net_flow by 4-13 %, not yet explained; on `fast`
 the same sampling differs by 0.25 %). Writes
-docs/results/table3_paper.{csv,md,png} from whatever the points have reached."""
+docs/results/table3_paper.{csv,md,png} from whatever the points have reached,
+and docs/results/paper50.{md,csv} from the 50 s run's CSV in docs/results/perf/
+(`--paper50` reruns that with the CLI: `summaries.PAPER50_CMD`).
+`--report-only` rebuilds all of these from the saved results."""
 import json
 import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 import common as C
+import summaries
 
 STUDY = "table3_paper"
 TABLE3 = {1.2: 1.0886, 2.45: -1.6662, 3.25: 0.0505, 4.0: 1.9867, 6.4: 0.0765, 7.1: -0.7076}
@@ -48,6 +52,8 @@ def done(path, kw):
 def main():
     ap = C.cli(__doc__)
     ap.add_argument("--targets", default="5,10,15,20,30,50")
+    ap.add_argument("--paper50", action="store_true",
+                    help="also (re)run the 50 s paper run at 4 Hz with the CLI (docs/results/perf/)")
     args = ap.parse_args()
     for adv in ADVECTION:  # the scene files, written once here (the tasks only read them)
         C.scene_file("paper", C.RESULTS / "scenes", advection=adv)
@@ -58,8 +64,15 @@ def main():
                 C.sweep(STUDY, points(target, [adv]), task, args.scheduler, args.workers, is_done=done)
             import tables
             tables.table3_report(STUDY, C.load_points(STUDY), TABLE3)
+    if args.paper50:
+        # the one run to the paper's 50 s (4 Hz, upwind, two threads; about 5-7 min)
+        import subprocess
+        out = subprocess.run(summaries.PAPER50_CMD.split() + ["-q"], cwd=C.ROOT, capture_output=True, text=True,
+                             check=True)
+        (C.RESULTS / "perf" / "paper50_run1.log").write_text(out.stdout)
     import tables
     tables.table3_report(STUDY, C.load_points(STUDY), TABLE3)
+    summaries.paper50()  # docs/results/paper50.md from docs/results/perf/
 
 
 if __name__ == "__main__":

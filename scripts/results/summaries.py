@@ -1,0 +1,270 @@
+"""The summaries of docs/results.md and docs/stability.md, computed from the
+saved data (docs/results/*.csv and docs/results/perf/), so that the sentences
+that quote numbers say what the data on disk say. Each function writes one
+markdown snippet to docs/results/ that the templates include:
+
+- `paper50.md`: the one `paper` run to the paper's 50 s at 4 Hz (section 4b),
+  from docs/results/perf/paper50_run1.csv and the three runs' logs;
+- `summary.md`: the page's opening paragraph (the longest, best-resolved run
+  first, then the shorter Table 3 runs, then `fast`);
+- `frequency_fast_summary.md`: the right-end flow on `fast` against Table 3;
+- `stability_summary.md`: the bending and stretching limits against the estimate.
+
+Only the standard library is used, so the pages regenerate without the study
+environment:
+
+    python3 scripts/results/make_docs.py     # calls write_all(), then renders
+
+`s4_table3.py --report-only` (and its runs) write paper50.md as well."""
+import csv
+import math
+import pathlib
+import re
+
+HERE = pathlib.Path(__file__).parent
+ROOT = HERE.parents[1]
+RES = ROOT / "docs" / "results"
+PERF = RES / "perf"
+
+# Table 3 of the paper (f_ave at 50 s, 32 x 32 x 256), cm^3/s
+TABLE3 = {1.2: 1.0886, 2.45: -1.6662, 3.25: 0.0505, 4.0: 1.9867, 6.4: 0.0765, 7.1: -0.7076}
+# the paper's "almost zero" flows
+NEAR_ZERO = (3.25, 6.4)
+DISC_AREA_PAPER = 2.00977  # cm^2, the right-end station's disc on `paper` (results.md)
+PAPER50_CMD = ("target/release/tubepump run --scene paper --t-end 50 "
+               "--csv docs/results/perf/paper50_run1.csv --every 1000")
+
+
+def g(v, digits=3):
+    """A number in short form, `digits` significant."""
+    if v == 0 or not math.isfinite(v):
+        return f"{v:g}"
+    return f"{v:.{digits}g}"
+
+
+def f2(v):
+    return f"{v:.2f}"
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    # headers like "t [s]": key by the name before the unit
+    return [{k.split(" ")[0]: v for k, v in r.items()} for r in rows]
+
+
+def num(r, k):
+    v = r.get(k, "")
+    return float(v) if v not in ("", None) else float("nan")
+
+
+# --- the 50 s run ---------------------------------------------------------
+
+def paper50_data():
+    """The 50 s run's numbers, from its CSV (a row every simulated second) and logs."""
+    path = PERF / "paper50_run1.csv"
+    rows = read_csv(path)
+    t = [num(r, "t") for r in rows]
+    uz = [num(r, "mean_uz") for r in rows]
+    last = rows[-1]
+    stations = [num(last, f"mean_flux_z{z}") for z in (12, 14, 16, 18, 20)]
+    # time mean of the box drift over 0..t_end: trapezoids through the samples
+    # (u = 0 at t = 0, the run starts from rest)
+    tt, uu = [0.0] + t, [0.0] + uz
+    uz_mean = sum(0.5 * (uu[i] + uu[i + 1]) * (tt[i + 1] - tt[i]) for i in range(len(tt) - 1)) / tt[-1]
+    walls = []
+    for log in sorted(PERF.glob("paper50_run*.log")):
+        m = re.search(r"wall time\s+([0-9.]+) s", log.read_text())
+        if m:
+            walls.append(float(m.group(1)))
+    at = {round(num(r, "t")): r for r in rows}
+    f5 = num(at[5], "mean_flux_z20") if 5 in at else float("nan")
+    f_ave = stations[4]
+    drift = uz_mean * DISC_AREA_PAPER
+    return dict(rows=rows, at=at, t_end=t[-1], f_ave=f_ave, ratio=f_ave / TABLE3[4.0], stations=stations,
+                spread=max(stations) - min(stations), uz_end=uz[-1], uz_mean=uz_mean, drift=drift,
+                pumping=f_ave - drift, volume_change=num(last, "volume_change"), f5=f5, walls=walls,
+                cycle=num(last, "cycle_mean_flux_z20"))
+
+
+def paper50():
+    d = paper50_data()
+    walls = ", ".join(f"{w:.1f}" for w in d["walls"])
+    md = (f"**One run to the paper's 50 s** (4 Hz, `upwind`, the default `paper` scene, two threads; "
+          f"taken as the performance check of issue 4: {walls} s of wall time in {len(d['walls'])} runs, "
+          f"the same numbers; docs/results/perf/paper50_run*.log):\n\n    {PAPER50_CMD}\n\n")
+    md += "| t [s] | f_ave z=20 | last cycle z=20 | station spread | mean u_z [cm/s] |\n|---|---|---|---|---|\n"
+    table = []
+    for ts in (5, 10, 20, 30, 40, 50):
+        r = d["at"].get(ts)
+        if r is None:
+            continue
+        st = [num(r, f"mean_flux_z{z}") for z in (12, 14, 16, 18, 20)]
+        row = [ts, num(r, "mean_flux_z20"), num(r, "cycle_mean_flux_z20"), max(st) - min(st), num(r, "mean_uz")]
+        table.append(row)
+        md += f"| {ts} | {row[1]:.3f} | {row[2]:.3f} | {row[3]:.3f} | {row[4]:.3f} |\n"
+    with open(RES / "paper50.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["t_s", "mean_flux_z20", "cycle_mean_flux_z20", "station_spread", "mean_uz"])
+        w.writerows(table)
+    s = d["stations"]
+    md += (f"\nAt {d['t_end']:g} s f_ave = {d['f_ave']:.3f} cm^3/s against the paper's {TABLE3[4.0]:.2f} "
+           f"({g(d['ratio'])} of it; at 5 s it was {d['f5']:.2f}, so the 5 s ratios below overstate the "
+           f"50 s one at 4 Hz); the five stations' means spread {f2(min(s))}-{f2(max(s))} "
+           f"(spread {f2(d['spread'])}). The box drifts: mean u_z reaches {f2(d['uz_end'])} cm/s and its time "
+           f"mean, {f2(d['uz_mean'])} cm/s (trapezoids through the 1 s samples), times the disc area "
+           f"({DISC_AREA_PAPER:.2f} cm^2) is {f2(d['drift'])} cm^3/s, so {round(100 * d['drift'] / d['f_ave'])} % "
+           f"of f_ave is the whole fluid's drift (docs/drift.md) and the pumping part is about "
+           f"{f2(d['pumping'])} cm^3/s ({f2(d['pumping'] / TABLE3[4.0])} of the paper's f_ave). The wall's "
+           f"enclosed volume has changed by {100 * d['volume_change']:.1f} % by {d['t_end']:g} s (leakage "
+           f"through the wall, docs/validation.md). Numbers: `python3 scripts/results/summaries.py` "
+           f"from docs/results/perf/paper50_run1.csv (a row every 1000 steps).\n")
+    (RES / "paper50.md").write_text(md)
+    return md
+
+
+# --- Table 3 (5-7 s) and fast ---------------------------------------------
+
+def table3_rows():
+    rows = read_csv(RES / "table3_paper.csv")
+    return [dict(f=num(r, "f_Hz"), adv=r["advection"], t=num(r, "t_sim_s"), right=num(r, "mean_flux_z20"),
+                 spread=num(r, "station_spread"), second=num(r, "mean_flux_z20_second_half")) for r in rows]
+
+
+def fast_rows():
+    rows = read_csv(RES / "frequency_fast.csv")
+    return [dict(f=num(r, "f_Hz"), t=num(r, "t_sim_s"), right=num(r, "mean_flux_z20"),
+                 spread=num(r, "station_spread"),
+                 stations=[num(r, f"mean_flux_z{z}") for z in (12, 14, 16, 18, 20)]) for r in rows]
+
+
+def compare(v, p):
+    """How `v` stands against the paper's `p`, in words."""
+    if v * p < 0:
+        return "the other sign"
+    r = v / p
+    return f"{r:.2f} of it" if r < 1 else f"{r:.1f} times it"
+
+
+def fast_at_table3():
+    by_f = {round(x["f"], 2): x for x in fast_rows()}
+    return [(f, by_f[f], p) for f, p in TABLE3.items() if f in by_f]
+
+
+def fast_right_end():
+    pts = fast_at_table3()
+    parts = [f"{x['right']:+.2f} at {f:g} Hz (paper {p:+.2f}: {compare(x['right'], p)})" for f, x, p in pts]
+    smaller = [f"{f:g}" for f, x, p in pts if x["right"] * p > 0 and abs(x["right"]) < abs(p)]
+    larger = [f"{f:g}" for f, x, p in pts if x["right"] * p > 0 and abs(x["right"]) > abs(p)]
+    other = [f"{f:g}" for f, x, p in pts if x["right"] * p < 0]
+    t = pts[0][1]["t"] if pts else float("nan")
+    md = (f"- **At the right end (the paper's f_ave, {t:.0f} s) the curve is not the paper's**: "
+          + "; ".join(parts) + ". "
+          f"It is smaller than the paper's at {', '.join(smaller) or 'none'} Hz, larger at "
+          f"{', '.join(larger) or 'none'} Hz (where the paper's flow is almost zero) and of the other sign at "
+          f"{', '.join(other) or 'none'} Hz. The only features it shares with Fig. 5 are a positive band "
+          f"around 3.25-4 Hz and a dip near 2-2.5 Hz. (Numbers: `python3 scripts/results/summaries.py`, from "
+          f"docs/results/frequency_fast.csv.)\n")
+    (RES / "frequency_fast_summary.md").write_text(md)
+    return md
+
+
+def opening():
+    circle = read_csv(RES / "circle.csv")
+    area = {}
+    for r in circle:
+        if abs(num(r, "dt_s") - 1e-4) < 1e-12:
+            area[r["scheme"]] = num(r, "area_change")  # the last row of each: t = 2 s
+    conv = read_csv(RES / "convergence.csv")[0]
+    d = paper50_data()
+    t3 = table3_rows()
+    up = [x for x in t3 if x["adv"].startswith("upwind")]
+    big = [x for x in up if x["f"] in (1.2, 2.45, 4.0)]
+    t_lo, t_hi = min(x["t"] for x in up), max(x["t"] for x in up)
+    same = sum(1 for x in up if x["right"] * TABLE3[round(x["f"], 2)] > 0)
+    ratios = [x["right"] / TABLE3[round(x["f"], 2)] for x in big]
+    fast = fast_rows()
+    fsp = [x["spread"] for x in fast if x["f"] >= 1.0]
+    fpts = fast_at_table3()
+    fast_pos = sum(1 for _, x, _ in fpts if x["right"] > 0)
+    md = (
+        "**How to trust a number from this code, in one paragraph.** The two checks the paper makes on the "
+        "method itself come out as the paper says: the volume conserved projection keeps a tensioned circle's "
+        f"area ({100 * area['volume_conserved']:.1f} % in 2 s where the typical one loses "
+        f"{-100 * area['typical']:.1f} %, paper: about 32 %), and the velocity converges at first order "
+        f"(ratios {num(conv, 'ratio_u'):.2f} / {num(conv, 'ratio_v'):.2f} / {num(conv, 'ratio_w'):.2f} against "
+        "the paper's 1.85 / 1.85 / 1.80). The flows are another matter. **The longest, best-resolved run**, "
+        f"`paper` (32 x 32 x 256) at 4 Hz to the paper's {d['t_end']:g} s, gives f_ave = {d['f_ave']:.3f} "
+        f"cm^3/s against the paper's {TABLE3[4.0]:.2f}: **{g(d['ratio'])} of it**, and "
+        f"{round(100 * d['drift'] / d['f_ave'])} % of that is the whole box drifting (the pumping part is "
+        f"about {f2(d['pumping'])} cm^3/s); its five stations spread {f2(d['spread'])} cm^3/s and its running "
+        f"mean was still {d['f5']:.2f} at 5 s (section 4b). The Table 3 runs on `paper` (upwind, the paper's "
+        f"advection) reached only {t_lo:g}-{t_hi:g} s: {same} of the 6 signs are the paper's, and the three large flows (1.2, 2.45, "
+        f"4 Hz) are {f2(min(ratios))}-{f2(max(ratios))} of the paper's there, ratios that the 50 s run shows "
+        f"to shrink with time at 4 Hz (from {f2(d['f5'] / TABLE3[4.0])} at 5 s to {g(d['ratio'])} at 50 s); "
+        f"their station spread is {f2(min(x['spread'] for x in up))}-{f2(max(x['spread'] for x in up))} "
+        f"cm^3/s. On `fast` (16 x 16 x 128) the time-averaged flux differs between the five stations of one "
+        f"tube by {min(fsp):.1f}-{max(fsp):.1f} cm^3/s (1-10 Hz), as much as the flow itself (fluid leaks "
+        f"through the squeezed wall), and the right-end flow is positive at {fast_pos} of Table 3's six "
+        "frequencies, the paper's two negative ones included, smaller than the paper's where the paper's is "
+        "large and larger where it is almost zero (section 4a). And the flow is not grid-converged: over the "
+        "first two cycles at 4 Hz it is 1.68, 2.56 and 1.72 cm^3/s on the 16, 32 and 64 grids (section 3). "
+        "Use `fast` for trends and demos; for a number use `paper` or finer, run it long (50 s), and read the "
+        "station spread and the drift printed beside it. Nothing below is tuned to match the paper. "
+        "(This paragraph's numbers: `python3 scripts/results/summaries.py`, from docs/results/circle.csv, "
+        "convergence.csv, table3_paper.csv, frequency_fast.csv and perf/paper50_run1.csv.)\n")
+    (RES / "summary.md").write_text(md)
+    return md
+
+
+# --- stability --------------------------------------------------------------
+
+def stability():
+    rows = read_csv(RES / "stability.csv")
+
+    def bracket(kappa, scales):
+        sel = [r for r in rows if r["kappa"] == kappa and float(r["scale"]) in scales]
+        lo = [num(r, "dt_stable_s") / num(r, "dt_estimate_s") for r in sel]
+        hi = [num(r, "dt_unstable_s") / num(r, "dt_estimate_s") for r in sel]
+        return sel, lo, hi
+
+    bsel, blo, bhi = bracket("kappa_b", (10, 100, 1000))
+    ssel, slo, shi = bracket("kappa_s", (100, 1000))
+    # the trial dts: 4 x estimate x 2^(k/16) (s8_stability.py: start min(0.016, 4 x
+    # estimate), doubling/halving, then four geometric bisections)
+    grid_k = [16 * math.log2(x / 4) for x in blo]
+    dts = [num(r, "dt_stable_s") for r in bsel]
+    falls = [dts[i] / dts[i + 1] for i in range(len(dts) - 1)]
+    md = (
+        "- **Bending and stretching follow dt ~ kappa^(-1/2), with a larger constant than the estimate.** "
+        f"Per decade of kappa_b the largest stable dt falls by {' and '.join(f'{x:.2f}' for x in falls)} "
+        f"({', '.join(f'{x:.3g}' for x in dts)} s; sqrt(10) = 3.16), from kappa_s x 100 to x 1000 by "
+        f"{num(ssel[0], 'dt_stable_s') / num(ssel[1], 'dt_stable_s'):.2f} (at x 10 the CFL limit still "
+        "rules). The limit lies between the largest stable and the smallest unstable dt: for bending, "
+        f"{min(blo):.2f}-{max(bhi):.2f} times the estimate at all three scales (each bracket "
+        f"{', '.join(f'{a:.2f}-{b:.2f}' for a, b in zip(blo, bhi))}), for stretching "
+        f"{', '.join(f'{a:.2f}-{b:.2f}' for a, b in zip(slo, shi))} (x 100, x 1000). The three bending rows "
+        f"show the same {blo[0]:.2f} because every trial dt of the search is 4 x estimate x 2^(k/16) (the "
+        f"search starts at 4 x the estimate and bisects geometrically), and the three limits fell in the "
+        f"same bracket, k = {', '.join(f'{k:.0f}' for k in grid_k)}: the data say the constant is "
+        f"{min(blo):.2f}-{max(bhi):.2f} at every scale, not that it is {blo[0]:.2f}. The estimate charges "
+        "these terms with their stiffest mode (wavelength 2 ds = h); the kernel, 4 h wide, barely moves the "
+        "fluid for such a mode, so the mode the fluid feels is smoother and softer (by about "
+        f"{min(blo) ** 2:.0f}-{max(bhi) ** 2:.0f} for bending, {min(slo) ** 2:.0f}-{max(shi) ** 2:.0f} for "
+        f"stretching). Taken as a fitted rule: dt_max ~ {2 * min(blo):.1f} sqrt(rho h / (c K_b)) and "
+        f"{2 * min(slo):.1f} sqrt(rho h / (c K_s)) (the lower ends of the brackets, i.e. known to hold), with "
+        "K_b, K_s as defined above. This is a fit to these runs, not a derivation. (Numbers: "
+        "`python3 scripts/results/summaries.py`, from docs/results/stability.csv.)\n")
+    (RES / "stability_summary.md").write_text(md)
+    return md
+
+
+def write_all():
+    for f in (paper50, fast_right_end, opening, stability):
+        f()
+
+
+if __name__ == "__main__":
+    write_all()
+    for name in ("paper50", "summary", "frequency_fast_summary", "stability_summary"):
+        print(f"== docs/results/{name}.md\n{(RES / (name + '.md')).read_text()}")
