@@ -1,16 +1,19 @@
-//! The cases of `shared/reference/golden.json`: values from an independent
-//! implementation of METHOD.md after a fixed number of steps from rest, matched
-//! to 1e-9 relative (issue 2, item 10).
+//! The cases of `tests/data/golden.json` and `tests/data/golden_loop.json` (copies of `shared/reference/`,
+//! kept in the repository so that a clean clone anywhere runs it): values from an
+//! independent implementation of METHOD.md after a fixed number of steps from
+//! rest, matched to 1e-9 relative (issue 2, item 10). A missing or unreadable
+//! file fails the test; it is never skipped.
 
 use serde_json::Value;
 use tubepump::{Scene, Simulation};
 
 const REL: f64 = 1e-9;
 
-fn golden() -> Option<Value> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/reference/golden.json");
-    let text = std::fs::read_to_string(path).ok()?;
-    Some(serde_json::from_str(&text).expect("golden.json is JSON"))
+const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden.json");
+
+fn golden() -> Value {
+    let text = std::fs::read_to_string(GOLDEN).unwrap_or_else(|e| panic!("{GOLDEN}: {e}: the golden test cannot run"));
+    serde_json::from_str(&text).expect("golden.json is JSON")
 }
 
 /// Relative error, against the larger of |want| and `floor` (for values near 0).
@@ -29,7 +32,8 @@ impl Check {
         self.worst = self.worst.max(e);
         let line = format!("{what}: got {got:.17e}, want {want:.17e}, rel {e:.2e}");
         println!("{line}");
-        if !(e <= REL) {
+        // (a NaN fails too)
+        if e.is_nan() || e > REL {
             self.failures.push(line);
         }
     }
@@ -155,6 +159,7 @@ fn check_loop(case: &Value, sim: &Simulation, c: &mut Check) {
 }
 
 fn check_file(g: &Value) {
+    assert!(!g["cases"].as_object().expect("a golden file has `cases`").is_empty(), "a golden file with no cases");
     let mut all = Vec::new();
     for (name, case) in g["cases"].as_object().unwrap() {
         let c = run_case(name, case);
@@ -166,10 +171,7 @@ fn check_file(g: &Value) {
 
 #[test]
 fn golden_cases_match_the_independent_implementation() {
-    let Some(g) = golden() else {
-        panic!("../shared/reference/golden.json is missing: the golden test cannot run");
-    };
-    check_file(&g);
+    check_file(&golden());
 }
 
 #[test]
