@@ -152,13 +152,13 @@ def zero_crossing(x, y):
     return None
 
 
-def report(results, scene):
+def report(results, scene, study=STUDY):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out = common.RESULTS / STUDY
+    out = common.RESULTS / study
     rows = [s for s in (summarise(r) for r in results.values()) if s]
     rows.sort(key=lambda s: (s["f"], s["kappa_bf"], s["dp"]))
     header = ["f [Hz]", "kappa_bf", "dp [dyne/cm2]", "t_end [s]", "window [s]", "cycles", "Q_loop [cm3/s]",
@@ -217,17 +217,22 @@ def main():
     ap = common.cli(__doc__.splitlines()[0])
     ap.add_argument("--scene", default="paper_loop")
     ap.add_argument("--only-f", type=float, default=None, help="run only this frequency's points")
+    ap.add_argument("--t-end", type=float, default=None, help="override every point's run length (quick checks)")
+    ap.add_argument("--study", default=STUDY, help="the folder under docs/results/ (default pump_curve)")
     a = ap.parse_args()
     pts = points(a.scene)
+    if a.t_end is not None:
+        for v in pts.values():
+            v["t_end"] = a.t_end
     if a.only_f is not None:
         pts = {k: v for k, v in pts.items() if v["frequency"] == a.only_f}
     if a.report_only:
-        results = common.load_points(STUDY)
+        results = common.load_points(a.study)
     else:
         # the longest first
         pts = dict(sorted(pts.items(), key=lambda kv: -kv[1]["t_end"]))
-        results = common.sweep(STUDY, pts, curve_task, scheduler=a.scheduler, n_workers=a.workers, force=a.force)
-    report(results, a.scene)
+        results = common.sweep(a.study, pts, curve_task, scheduler=a.scheduler, n_workers=a.workers, force=a.force)
+    report(results, a.scene, a.study)
 
 
 if __name__ == "__main__":
