@@ -2,10 +2,8 @@
 //! whole state.
 
 use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
-use crate::diagnostics::{
-    enclosed_volume, plane_flux_deviation, wall_displacement, CycleMarks, LoopCycle, LoopDiagnostics, Mixing, Stations,
-};
-use crate::fluid::solver::{FieldStats, FluidSolver};
+use crate::diagnostics::{enclosed_volume, pump_power, CycleMarks, LoopCycle, LoopDiagnostics, Measures, Mixing, StepView, Stations};
+use crate::fluid::solver::FluidSolver;
 use crate::fluid::ForceDensity;
 use crate::grid::Grid;
 use crate::phases::{Laps, PhaseTimes};
@@ -32,10 +30,8 @@ pub struct Simulation {
     tube: Option<TubeGeometry>,
     baffle: Option<BaffleGeometry>,
     pumping: Option<Pumping>,
-    stations: Option<Stations>,
-    /// ring nearest the pump centre, for the wall displacement
-    centre_ring: usize,
-    mixing: Option<Mixing>,
+    /// the instruments of METHOD.md 7 and 9 and what they keep between steps
+    measures: Measures,
     tracers: Vec<[f64; 3]>,
     // scratch of the step
     force: Vec<[f64; 3]>,
@@ -51,9 +47,6 @@ pub struct Simulation {
     pressure_head: f64,
     phase: f64,
     diag: Diagnostics,
-    /// per z plane: sum of u_z (the loop's plane fluxes; empty without a baffle)
-    plane_sums: Vec<f64>,
-    marks: CycleMarks,
     pool: Option<rayon::ThreadPool>,
     threads: usize,
     spreader: Spreader,
@@ -163,7 +156,6 @@ impl Simulation {
             amplitude,
             duty,
             pressure_head: scene.pressure_head(),
-            plane_sums: if baffle.is_some() { vec![0.0; grid.nz] } else { Vec::new() },
             phase: 0.0,
             grid,
             solver,
@@ -178,12 +170,15 @@ impl Simulation {
             tube,
             baffle,
             pumping,
-            stations,
-            centre_ring,
-            mixing,
+            measures: Measures {
+                stations,
+                mixing,
+                centre_ring,
+                marks,
+                plane_sums: if baffle.is_some() { vec![0.0; grid.nz] } else { Vec::new() },
+            },
             tracers,
             diag,
-            marks,
             pool,
             scene,
         })
@@ -262,7 +257,7 @@ impl Simulation {
         laps = Laps::start();
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
         interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
-        let power = self.pump_power();
+        let power = pump_power(self.pumping.as_ref(), &self.structure, &self.velocity_at_points);
         for (x, v) in self.structure.points.iter_mut().zip(&self.velocity_at_points) {
             for q in 0..3 {
                 x[q] += dt * v[q];
@@ -286,7 +281,22 @@ impl Simulation {
         self.diag.dt = dt;
         self.diag.pump_power = power;
         self.diag.work += dt * power;
-        let measured = self.measure(dt, stats);
+        let view = StepView {
+            grid: &self.grid,
+            scene: &self.scene,
+            u: &self.u,
+            structure: &self.structure,
+            force: &self.force,
+            tube: self.tube.as_ref(),
+            baffle: self.baffle.as_ref(),
+            pumping: self.pumping.as_ref(),
+            tracers: &self.tracers,
+            phase: self.phase,
+            amplitude: self.amplitude,
+            duty: self.duty,
+            pressure_head: self.pressure_head,
+        };
+        let measured = self.measures.after_step(&mut self.diag, &view, dt, stats);
         laps.lap(&mut self.phase_times, 6);
         self.phase_times.steps += 1;
         measured
@@ -300,123 +310,6 @@ impl Simulation {
     /// Starts the phase clock's sums again (the bench, after its warm-up).
     pub fn reset_phase_times(&mut self) {
         self.phase_times = PhaseTimes::default();
-    }
-
-    /// P^n = sum over pumping points of kappa_t (Z^n - X^n).U w, erg/s.
-    fn pump_power(&self) -> f64 {
-        let (Some(p), Some(t)) = (&self.pumping, self.structure.tethers.first()) else { return 0.0 };
-        let x = &self.structure.points;
-        let mut power = 0.0;
-        for pp in &p.points {
-            let k = t.points[pp.tether as usize] as usize;
-            let z = &t.target[pp.tether as usize];
-            let v = &self.velocity_at_points[k];
-            let dot = (z[0] - x[k][0]) * v[0] + (z[1] - x[k][1]) * v[1] + (z[2] - x[k][2]) * v[2];
-            power += t.stiffness * dot * self.structure.weight[k];
-        }
-        power
-    }
-
-    /// Section 7's diagnostics and the stability guard (finite fields, CFL).
-    fn measure(&mut self, dt: f64, stats: FieldStats) -> Result<(), Error> {
-        let h = self.grid.h;
-        let n = self.grid.len();
-        let FieldStats { finite, max_sum, max_component: max_c, sum_sq: sq, sum_uz, advection_force_z } = stats;
-        let uz = &self.u[2];
-        let d = &mut self.diag;
-        let unstable = |what: &str, value: f64, limit: f64| Error::Unstable {
-            what: what.to_string(),
-            value,
-            limit,
-            t: d.t,
-            step: d.step,
-            dt,
-        };
-        if !finite {
-            return Err(unstable("the velocity field (a non-finite value)", f64::NAN, f64::MAX));
-        }
-        if let Some(bad) = self.structure.points.iter().flatten().find(|v| !v.is_finite()) {
-            return Err(unstable("a wall point position (a non-finite value)", *bad, f64::MAX));
-        }
-        let cfl = dt * max_sum / h;
-        d.cfl = cfl;
-        d.max_abs_u = max_c;
-        // over nodes and components, as the reference defines it
-        d.u_rms = (sq / (3 * n) as f64).sqrt();
-        d.mean_uz = sum_uz / n as f64;
-        d.advection_force_z = advection_force_z;
-        d.wall_force_z = self.force.iter().zip(&self.structure.weight).map(|(f, w)| f[2] * w).sum();
-        if let (Some(b), Some(l)) = (&self.baffle, d.looped.as_mut()) {
-            let r = b.range();
-            l.baffle_force_z = self.force[r.clone()].iter().zip(&self.structure.weight[r]).map(|(f, w)| f[2] * w).sum();
-        }
-        d.wall_impulse_z += dt * d.wall_force_z;
-        d.advection_impulse_z += dt * d.advection_force_z;
-        if cfl >= self.scene.cfl_limit {
-            return Err(unstable("the CFL number dt*max(|u|+|v|+|w|)/h", cfl, self.scene.cfl_limit));
-        }
-        d.phase = self.phase;
-        if let Some(st) = &self.stations {
-            st.flux(uz, &mut d.flux);
-            for q in 0..d.flux.len() {
-                d.flux_integral[q] += dt * d.flux[q];
-                d.mean_flux[q] = d.flux_integral[q] / d.t;
-                d.pumping_flux[q] = d.flux[q] - d.mean_uz * st.disc_area;
-            }
-        }
-        if let (Some(b), Some(l), Some(lc)) = (&self.baffle, d.looped.as_mut(), self.marks.looped.as_mut()) {
-            // METHOD.md 9: Q_loop = Lx Ly mean(u_z), integrated like the station fluxes
-            l.dp = self.pressure_head;
-            l.flow = self.grid.lx * self.grid.ly * d.mean_uz;
-            l.flow_integral += dt * l.flow;
-            l.mean_flow = l.flow_integral / d.t;
-            l.hydraulic_power = l.dp * l.flow;
-            l.hydraulic_work += dt * l.hydraulic_power;
-            lc.record(l.flow, dt);
-            (l.baffle_dz_mean, l.baffle_dz_min, l.baffle_dz_max) = baffle::displacement(&self.structure.points, b);
-            l.plane_flux_deviation = plane_flux_deviation(uz, self.grid.nx * self.grid.ny, self.grid.nz, h, l.flow, &mut self.plane_sums);
-        }
-        // the last complete forcing cycle: between the last two steps at which
-        // floor(phase + 1e-9) increased (t = 0 counts as the first)
-        let cycle = (self.phase + 1e-9).floor() as i64;
-        if cycle > self.marks.cycle_index {
-            if let (Some(l), Some(lc)) = (d.looped.as_mut(), self.marks.looped.as_mut()) {
-                let span = d.t - self.marks.last_t;
-                l.cycle_flow = (l.flow_integral - lc.last_flow_integral) / span;
-                l.cycle_hydraulic_work = l.hydraulic_work - lc.last_hydraulic_work;
-                (l.cycle_max_flow, l.cycle_min_flow) = (lc.max_flow, lc.min_flow);
-                l.cycle_pulsatility = if l.cycle_flow != 0.0 { (lc.max_flow - lc.min_flow) / l.cycle_flow } else { 0.0 };
-                l.cycle_reverse_fraction = lc.reverse_time / span;
-                *lc = LoopCycle::fresh(l.flow_integral, l.hydraulic_work);
-            }
-            let span = d.t - self.marks.last_t;
-            for q in 0..d.flux.len() {
-                d.cycle_mean_flux[q] = (d.flux_integral[q] - self.marks.last_flux_integral[q]) / span;
-            }
-            d.cycle_work = d.work - self.marks.last_work;
-            d.cycles += 1;
-            self.marks.cycle_index = cycle;
-            self.marks.last_t = d.t;
-            self.marks.last_flux_integral.copy_from_slice(&d.flux_integral);
-            self.marks.last_work = d.work;
-        }
-        match &self.tube {
-            Some(g) => {
-                d.wall_displacement = wall_displacement(&self.structure.points, g, self.centre_ring);
-                d.volume = enclosed_volume(&self.structure.points, g);
-            }
-            None => d.volume = circle::area(&self.structure.points),
-        }
-        d.volume_change = d.volume / d.volume0 - 1.0;
-        if let Some(p) = &self.pumping {
-            d.target_displacement = p.displacement_at_centre(self.phase, self.amplitude, self.duty);
-        }
-        if let Some(m) = &mut self.mixing {
-            let s = m.entropy(&self.tracers);
-            d.entropy = Some(s);
-            d.mixing = Some(m.index(s));
-        }
-        Ok(())
     }
 
     pub fn time(&self) -> f64 {
@@ -481,7 +374,7 @@ impl Simulation {
             points: self.structure.points.clone(),
             tracers: self.tracers.clone(),
             diagnostics: self.diag.clone(),
-            cycle_marks: self.marks.clone(),
+            cycle_marks: self.measures.marks.clone(),
         }
     }
 
@@ -505,7 +398,7 @@ impl Simulation {
         s.points.clone_from(&self.structure.points);
         s.tracers.clone_from(&self.tracers);
         s.diagnostics.clone_from(&self.diag);
-        s.cycle_marks.clone_from(&self.marks);
+        s.cycle_marks.clone_from(&self.measures.marks);
     }
 
     /// Restores a state saved from a simulation of the same scene; continuing
@@ -556,7 +449,7 @@ impl Simulation {
         self.duty = s.duty;
         self.pressure_head = s.pressure_head;
         self.diag.clone_from(&s.diagnostics);
-        self.marks.clone_from(&s.cycle_marks);
+        self.measures.marks.clone_from(&s.cycle_marks);
         Ok(())
     }
 

@@ -1,0 +1,175 @@
+//! The measurements of one step, taken from u^{n+1} after it (METHOD.md 6,
+//! step 6), with the stability guard: sections 7's and 9's diagnostics.
+
+use super::{CycleMarks, Diagnostics, LoopCycle, Mixing, Stations};
+use crate::diagnostics::{enclosed_volume, wall_displacement};
+use crate::fluid::solver::FieldStats;
+use crate::grid::Grid;
+use crate::pumping::Pumping;
+use crate::scene::Scene;
+use crate::structure::{baffle, circle, BaffleGeometry, Structure, TubeGeometry};
+use crate::Error;
+
+/// What a step leaves to measure (borrowed from the simulation).
+pub struct StepView<'a> {
+    pub grid: &'a Grid,
+    pub scene: &'a Scene,
+    /// u^{n+1}
+    pub u: &'a [Vec<f64>; 3],
+    /// X^{n+1}, and the forces F^n that moved the fluid
+    pub structure: &'a Structure,
+    pub force: &'a [[f64; 3]],
+    pub tube: Option<&'a TubeGeometry>,
+    pub baffle: Option<&'a BaffleGeometry>,
+    pub pumping: Option<&'a Pumping>,
+    pub tracers: &'a [[f64; 3]],
+    /// the phase after the step, and the forcing and head in force
+    pub phase: f64,
+    pub amplitude: f64,
+    pub duty: f64,
+    pub pressure_head: f64,
+}
+
+/// The measuring instruments a scene asks for, and what they remember between
+/// steps (the cycle marks).
+pub struct Measures {
+    pub stations: Option<Stations>,
+    pub mixing: Option<Mixing>,
+    /// ring nearest the pump centre, for the wall displacement
+    pub centre_ring: usize,
+    pub marks: CycleMarks,
+    /// per z plane: sum of u_z (the loop's plane fluxes; empty without a baffle)
+    pub plane_sums: Vec<f64>,
+}
+
+/// P^n = sum over pumping points of kappa_t (Z^n - X^n).U w, erg/s, with U the
+/// velocity interpolated at X^n from u^{n+1} (the one that moves the points).
+pub fn pump_power(pumping: Option<&Pumping>, structure: &Structure, velocity: &[[f64; 3]]) -> f64 {
+    // the tube's tether family is the first (tube::build makes it)
+    let (Some(p), Some(t)) = (pumping, structure.tethers.first()) else { return 0.0 };
+    let x = &structure.points;
+    let mut power = 0.0;
+    for pp in &p.points {
+        let k = t.points[pp.tether as usize] as usize;
+        let z = &t.target[pp.tether as usize];
+        let v = &velocity[k];
+        let dot = (z[0] - x[k][0]) * v[0] + (z[1] - x[k][1]) * v[1] + (z[2] - x[k][2]) * v[2];
+        power += t.stiffness * dot * structure.weight[k];
+    }
+    power
+}
+
+/// Q_loop's spread over the z node planes: the largest |sum_ij u_z h^2 - Q_loop|.
+pub fn plane_flux_deviation(uz: &[f64], nxy: usize, nz: usize, h: f64, q_loop: f64, sums: &mut [f64]) -> f64 {
+    sums.iter_mut().for_each(|s| *s = 0.0);
+    for l in 0..nxy {
+        for (s, v) in sums.iter_mut().zip(&uz[l * nz..(l + 1) * nz]) {
+            *s += v;
+        }
+    }
+    sums.iter().map(|s| (s * h * h - q_loop).abs()).fold(0.0, f64::max)
+}
+
+impl Measures {
+    /// Section 7's and 9's diagnostics after a step, and the stability guard
+    /// (finite fields, CFL): `d` from u^{n+1} (METHOD.md 6, step 6).
+    pub fn after_step(&mut self, d: &mut Diagnostics, s: &StepView, dt: f64, stats: FieldStats) -> Result<(), Error> {
+        let h = s.grid.h;
+        let n = s.grid.len();
+        let FieldStats { finite, max_sum, max_component: max_c, sum_sq: sq, sum_uz, advection_force_z } = stats;
+        let uz = &s.u[2];
+        let unstable = |what: &str, value: f64, limit: f64| Error::Unstable {
+            what: what.to_string(),
+            value,
+            limit,
+            t: d.t,
+            step: d.step,
+            dt,
+        };
+        if !finite {
+            return Err(unstable("the velocity field (a non-finite value)", f64::NAN, f64::MAX));
+        }
+        if let Some(bad) = s.structure.points.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(unstable("a wall point position (a non-finite value)", *bad, f64::MAX));
+        }
+        let cfl = dt * max_sum / h;
+        d.cfl = cfl;
+        d.max_abs_u = max_c;
+        // over nodes and components, as the reference defines it
+        d.u_rms = (sq / (3 * n) as f64).sqrt();
+        d.mean_uz = sum_uz / n as f64;
+        d.advection_force_z = advection_force_z;
+        d.wall_force_z = s.force.iter().zip(&s.structure.weight).map(|(f, w)| f[2] * w).sum();
+        if let (Some(b), Some(l)) = (s.baffle, d.looped.as_mut()) {
+            let r = b.range();
+            l.baffle_force_z = s.force[r.clone()].iter().zip(&s.structure.weight[r]).map(|(f, w)| f[2] * w).sum();
+        }
+        d.wall_impulse_z += dt * d.wall_force_z;
+        d.advection_impulse_z += dt * d.advection_force_z;
+        if cfl >= s.scene.cfl_limit {
+            return Err(unstable("the CFL number dt*max(|u|+|v|+|w|)/h", cfl, s.scene.cfl_limit));
+        }
+        d.phase = s.phase;
+        if let Some(st) = &self.stations {
+            st.flux(uz, &mut d.flux);
+            for q in 0..d.flux.len() {
+                d.flux_integral[q] += dt * d.flux[q];
+                d.mean_flux[q] = d.flux_integral[q] / d.t;
+                d.pumping_flux[q] = d.flux[q] - d.mean_uz * st.disc_area;
+            }
+        }
+        if let (Some(b), Some(l), Some(lc)) = (s.baffle, d.looped.as_mut(), self.marks.looped.as_mut()) {
+            // METHOD.md 9: Q_loop = Lx Ly mean(u_z), integrated like the station fluxes
+            l.dp = s.pressure_head;
+            l.flow = s.grid.lx * s.grid.ly * d.mean_uz;
+            l.flow_integral += dt * l.flow;
+            l.mean_flow = l.flow_integral / d.t;
+            l.hydraulic_power = l.dp * l.flow;
+            l.hydraulic_work += dt * l.hydraulic_power;
+            lc.record(l.flow, dt);
+            (l.baffle_dz_mean, l.baffle_dz_min, l.baffle_dz_max) = baffle::displacement(&s.structure.points, b);
+            l.plane_flux_deviation = plane_flux_deviation(uz, s.grid.nx * s.grid.ny, s.grid.nz, h, l.flow, &mut self.plane_sums);
+        }
+        // the last complete forcing cycle: between the last two steps at which
+        // floor(phase + 1e-9) increased (t = 0 counts as the first)
+        let cycle = (s.phase + 1e-9).floor() as i64;
+        if cycle > self.marks.cycle_index {
+            if let (Some(l), Some(lc)) = (d.looped.as_mut(), self.marks.looped.as_mut()) {
+                let span = d.t - self.marks.last_t;
+                l.cycle_flow = (l.flow_integral - lc.last_flow_integral) / span;
+                l.cycle_hydraulic_work = l.hydraulic_work - lc.last_hydraulic_work;
+                (l.cycle_max_flow, l.cycle_min_flow) = (lc.max_flow, lc.min_flow);
+                l.cycle_pulsatility = if l.cycle_flow != 0.0 { (lc.max_flow - lc.min_flow) / l.cycle_flow } else { 0.0 };
+                l.cycle_reverse_fraction = lc.reverse_time / span;
+                *lc = LoopCycle::fresh(l.flow_integral, l.hydraulic_work);
+            }
+            let span = d.t - self.marks.last_t;
+            for q in 0..d.flux.len() {
+                d.cycle_mean_flux[q] = (d.flux_integral[q] - self.marks.last_flux_integral[q]) / span;
+            }
+            d.cycle_work = d.work - self.marks.last_work;
+            d.cycles += 1;
+            self.marks.cycle_index = cycle;
+            self.marks.last_t = d.t;
+            self.marks.last_flux_integral.copy_from_slice(&d.flux_integral);
+            self.marks.last_work = d.work;
+        }
+        match s.tube {
+            Some(g) => {
+                d.wall_displacement = wall_displacement(&s.structure.points, g, self.centre_ring);
+                d.volume = enclosed_volume(&s.structure.points, g);
+            }
+            None => d.volume = circle::area(&s.structure.points),
+        }
+        d.volume_change = d.volume / d.volume0 - 1.0;
+        if let Some(p) = s.pumping {
+            d.target_displacement = p.displacement_at_centre(s.phase, s.amplitude, s.duty);
+        }
+        if let Some(m) = &mut self.mixing {
+            let entropy = m.entropy(s.tracers);
+            d.entropy = Some(entropy);
+            d.mixing = Some(m.index(entropy));
+        }
+        Ok(())
+    }
+}
