@@ -10,4 +10,5 @@ for s in s1_circle s2_convergence s3_workprecision s4_frequency s5_amplitude s6_
 done
 $PY scripts/results/s4_table3.py $A --targets 5,10,15,20
 $PY scripts/results/s9_pictures.py
+$PY scripts/results/s10_pump_curve.py $A
 $PY scripts/results/make_docs.py
