@@ -14,7 +14,7 @@ use tubepump::Simulation;
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// Scenes to time, comma separated (built-ins or JSON files).
-    #[arg(long, value_delimiter = ',', default_value = "fast,paper")]
+    #[arg(long, value_delimiter = ',', default_value = "fast,paper,fast_loop,paper_loop")]
     pub scenes: Vec<String>,
     /// Timed steps per measurement (the transforms, ours and FFTW's, are timed
     /// max(N, 50) times); the medians are reported.
