@@ -50,11 +50,11 @@ def window_for(f):
     return max(2.0, 3.0 / f)
 
 
-def curve_task(scene, frequency, dp, kappa_bf, t_end, amplitude=0.64, duty=0.5):
+def curve_task(scene, frequency, dp, kappa_bf, t_end, amplitude=0.64, duty=0.5, fmu=str(common.FMU)):
     """One point: per-cycle means of the loop's quantities (see the module doc)."""
     from fmpy.fmi1 import FMICallException
 
-    pump = common.Pump()
+    pump = common.Pump(fmu)
     params = {"scene": scene, "threads": 1}
     if kappa_bf != KAPPA_BF:
         params["kappa_bf"] = kappa_bf
@@ -231,6 +231,14 @@ def main():
     else:
         # the longest first
         pts = dict(sorted(pts.items(), key=lambda kv: -kv[1]["t_end"]))
+        # the sweep's own copy of the FMU: a rebuild of build/ (scripts/test.sh)
+        # while it runs must not take the FMU away from the points still to come
+        import shutil
+        import tempfile
+        own = Path(tempfile.mkdtemp(prefix="pump_curve_")) / "TubePump.fmu"
+        shutil.copy(common.FMU, own)
+        for v in pts.values():
+            v["fmu"] = str(own)
         results = common.sweep(a.study, pts, curve_task, scheduler=a.scheduler, n_workers=a.workers, force=a.force)
     report(results, a.scene, a.study)
 

@@ -244,7 +244,9 @@ mod tests {
         let s = load_scene("fast", &c).unwrap();
         let p = Scene::paper();
         let (t, tp) = (s.tube().unwrap(), p.tube().unwrap());
-        assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.dt, s.forcing().0), (p.nx, p.ny, p.nz, tp.m1, tp.m2, 0.002, 2.0));
+        assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.forcing().0), (p.nx, p.ny, p.nz, tp.m1, tp.m2, 2.0));
+        // dt by the bending law when finer (docs/decisions.md)
+        assert!((s.dt - 0.004 / 2f64.powf(2.5)).abs() < 1e-15, "{}", s.dt);
         assert!(load_scene("fast", &Changes { refine: Some(0.0), ..c.clone() }).unwrap_err().contains("--refine"));
         let args = c.to_args();
         assert_eq!(args, ["--set", "frequency=2", "--refine", "2"]);
