@@ -152,6 +152,29 @@ def zero_crossing(x, y):
     return None
 
 
+def best_power(c):
+    """The largest hydraulic power dp Q on the piecewise-linear curve through the
+    points c (sorted by dp), with the head it sits at and the efficiency there
+    (hydraulic over pumping power, the latter interpolated the same way)."""
+    best = (0.0, 0.0, 0.0)
+    for a, b in zip(c, c[1:]):
+        # on [a, b]: Q = q0 + k (dp - dp0), P = dp Q, dP/ddp = 0 at dp* = (k dp0 - q0) / (2 k)
+        k = (b["Q"] - a["Q"]) / (b["dp"] - a["dp"])
+        cands = [a["dp"], b["dp"]]
+        if k != 0:
+            x = (k * a["dp"] - a["Q"]) / (2 * k)
+            if a["dp"] < x < b["dp"]:
+                cands.append(x)
+        for x in cands:
+            q = a["Q"] + k * (x - a["dp"])
+            p = x * q
+            if p > best[0]:
+                w = (x - a["dp"]) / (b["dp"] - a["dp"])
+                pump = (1 - w) * a["pump_power"] + w * b["pump_power"]
+                best = (p, x, p / pump if pump > 0 else float("nan"))
+    return best
+
+
 def report(results, scene, study=STUDY):
     import matplotlib
 
@@ -187,7 +210,7 @@ def report(results, scene, study=STUDY):
             ax.plot([s["dp"] for s in soft], [s["Q"] for s in soft], "x", color=ax.lines[-1].get_color(), ms=8)
         free = next((s for s in c if s["dp"] == 0), None)
         shut = zero_crossing(dps, qs)
-        best = max(c, key=lambda s: s["hydraulic_power"])
+        best = best_power(c)
         rigid = []
         for s in soft:
             stiff = next((x for x in c if x["dp"] == s["dp"]), None)
@@ -196,7 +219,7 @@ def report(results, scene, study=STUDY):
                 rigid.append(f"dp {s['dp']:g}: {d:+.3f} ({'within' if abs(d) <= max(stiff['spread'], 0.05 * abs(stiff['Q'])) else 'beyond'} spread/5%)")
         summary.append([f, free["Q"] if free else float("nan"), free["spread"] if free else float("nan"),
                         shut if shut is not None else "beyond the heads run",
-                        best["hydraulic_power"], best["dp"], best["efficiency"], "; ".join(rigid)])
+                        best[0], best[1], best[2], "; ".join(rigid)])
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
     ax.set_xlabel("pressure head dp [dyne/cm^2]")
@@ -205,8 +228,9 @@ def report(results, scene, study=STUDY):
     ax.legend()
     fig.tight_layout()
     fig.savefig(out / "pump_curve.png", dpi=130)
-    sheader = ["f [Hz]", "free flow [cm3/s]", "its spread", "shut-off head [dyne/cm2]", "largest hydraulic power [erg/s]",
-               "at dp", "its efficiency", "kappa_bf/2 minus kappa_bf"]
+    sheader = ["f [Hz]", "free flow [cm3/s]", "its spread", "shut-off head [dyne/cm2]",
+               "largest hydraulic power on the curve [erg/s]", "at dp [dyne/cm2]", "efficiency there (hydraulic / pumping power)",
+               "Q at kappa_bf/2 minus Q at kappa_bf [cm3/s]"]
     md = ["Curve summary (kappa_bf = 4e5):", "", common.md_table(sheader, summary), "",
           "Every point:", "", common.md_table(header, table)]
     (out / "pump_curve.md").write_text("\n".join(md) + "\n")
