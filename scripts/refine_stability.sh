@@ -9,12 +9,14 @@ out=docs/refine
 mkdir -p "$out"
 bin=target/release/tubepump
 t_end=${T_END:-0.3}
-row() { # name factor extra-args...
+row() { # name factor extra-args... (the --set pairs apply after the refinement)
     local name=$1 f=$2; shift 2
     local log="$out/$name.log"
     [ -s "$log" ] && grep -q "^rc " "$log" && return 0
+    local scene="$out/fast_x$f.json"
+    "$bin" scene fast --refine "$f" > "$scene"
     local start=$(date +%s.%N)
-    "$bin" run --scene fast --refine "$f" --t-end "$t_end" --set threads=1 "$@" > "$log" 2>&1
+    "$bin" run --scene "$scene" --t-end "$t_end" --set threads=1 "$@" > "$log" 2>&1
     local rc=$?
     echo "rc $rc wall $(echo "$(date +%s.%N) - $start" | bc) s" >> "$log"
 }
