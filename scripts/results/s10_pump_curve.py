@@ -32,18 +32,20 @@ import common  # noqa: E402
 
 STUDY = "pump_curve"
 FREQUENCIES = [1.2, 2.45, 4.0]
-HEADS = [-40.0, -20.0, 0.0, 10.0, 20.0, 40.0, 60.0]
+# six heads each (1.2 Hz also -40); what this host could afford in a session
+HEADS = {1.2: [-40.0, -20.0, 0.0, 10.0, 20.0, 40.0, 60.0], 2.45: [-20.0, 0.0, 10.0, 20.0, 40.0, 60.0],
+         4.0: [-20.0, 0.0, 10.0, 20.0, 40.0, 60.0]}
 KAPPA_BF = 4e5
 # half the baffle stiffness, at these heads, for the rigid-wall check
-SOFT_HEADS = [0.0, 20.0]
+SOFT_HEADS = [0.0]
 OUT = ["loop_flow", "cycle_loop_flow", "flux_1", "flux_2", "flux_3", "flux_4", "flux_5",
        "pump_power", "hydraulic_power", "baffle_displacement", "baffle_displacement_min",
        "baffle_displacement_max", "cfl"]
 
 
 def t_end_for(f):
-    # at least 6 s and 9 cycles; the window is the last 2 s but at least 3 cycles
-    return max(6.0, 9.0 / f)
+    # at least 5 s and 9 cycles; the window is the last 2 s but at least 3 cycles
+    return max(5.0, 9.0 / f)
 
 
 def window_for(f):
@@ -110,7 +112,7 @@ def key(f, dp, kappa_bf):
 def points(scene):
     pts = {}
     for f in FREQUENCIES:
-        for dp in HEADS:
+        for dp in HEADS[f]:
             pts[key(f, dp, KAPPA_BF)] = dict(scene=scene, frequency=f, dp=dp, kappa_bf=KAPPA_BF, t_end=t_end_for(f))
         for dp in SOFT_HEADS:
             pts[key(f, dp, KAPPA_BF / 2)] = dict(scene=scene, frequency=f, dp=dp, kappa_bf=KAPPA_BF / 2,
