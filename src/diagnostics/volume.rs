@@ -34,8 +34,8 @@ pub fn enclosed_volume(points: &[[f64; 3]], g: &TubeGeometry) -> f64 {
     let centre = |k1: usize| {
         let mut c = [0.0; 3];
         for k2 in 0..m1 {
-            for q in 0..3 {
-                c[q] += p(k1, k2)[q];
+            for (cq, v) in c.iter_mut().zip(p(k1, k2)) {
+                *cq += v;
             }
         }
         c.map(|v| v / m1 as f64)

@@ -157,9 +157,7 @@ impl Structure {
             }
         }
         for (f, w) in force.iter_mut().zip(&self.weight) {
-            for q in 0..3 {
-                f[q] /= w;
-            }
+            f.iter_mut().for_each(|v| *v /= w);
         }
         for t in &self.tethers {
             for (&p, z) in t.points.iter().zip(&t.target) {
