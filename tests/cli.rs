@@ -195,7 +195,9 @@ fn refine_puts_a_scene_on_a_finer_grid() {
     let s = Scene::from_json(&text(&out.stdout)).unwrap();
     let p = Scene::paper();
     let (t, tp) = (s.tube().unwrap(), p.tube().unwrap());
-    assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.dt), (p.nx, p.ny, p.nz, tp.m1, tp.m2, p.dt * 2.0));
+    assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2), (p.nx, p.ny, p.nz, tp.m1, tp.m2));
+    // dt by the bending law h^2.5 (docs/decisions.md): fast's 0.004 / 2^2.5
+    assert!((s.dt - Scene::fast().dt / 2f64.powf(2.5)).abs() < 1e-15, "{}", s.dt);
     let out = tubepump(&["scene", "fast", "--refine", "0"]);
     assert!(!out.status.success() && text(&out.stderr).contains("--refine"));
 }
