@@ -4,13 +4,18 @@
 //!
 //! The core (scene to simulation) knows nothing of FMI; `model` binds it to the
 //! variable table of `modelDescription/modelDescription.xml` and `fmi` exports
-//! the FMI 2.0 co-simulation C ABI.
+//! the FMI 2.0 co-simulation C ABI (the generic layer is the crate `fmi2-layer`).
 
 pub mod delta;
 pub mod diagnostics;
 pub mod error;
 pub mod fluid;
-pub mod fmi;
+/// The generic FMI layer (the crate `fmi2-layer`, `crates/fmi2-layer`) with
+/// TubePump's exported symbols (`fmi::export`, emitted here by `export_fmi2!`).
+pub mod fmi {
+    pub use fmi2_layer::*;
+    fmi2_layer::export_fmi2!(crate::model::TubePump);
+}
 pub mod grid;
 pub mod model;
 pub mod parallel;

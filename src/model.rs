@@ -711,14 +711,12 @@ impl FmiModel for TubePump {
 
 /// The reader of modelDescription.xml that build.rs uses, for the tests.
 #[cfg(test)]
-#[path = "fmi/description.rs"]
-mod description;
+use crate::fmi::description;
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fmi::{Initial, Start, VarType};
-    use super::description;
 
     fn xml() -> description::ModelDescription {
         let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();

@@ -1,23 +1,45 @@
-//! The generic FMI 2.0 co-simulation layer: the C ABI (`export`), the instance
+//! The generic FMI 2.0 co-simulation layer: the C ABI (`export_fmi2!`), the instance
 //! state machine and argument checks (`instance`), the logger (`logger`), and the
 //! variable attributes every model shares (`variables`). It never touches physics:
 //! a model plugs in by implementing [`FmiModel`] (as Reference FMUs' `model.c`
-//! does), and `src/model.rs` is the one implementation, bound to the exports in
-//! `export.rs`. `docs/fmu.md` lists every exported function and what it does.
+//! does) and invoking [`export_fmi2!`] once in its cdylib, which emits the
+//! `#[no_mangle]` symbols there. Two FMUs use it: TubePump (the tubepump crate)
+//! and Windkessel (`crates/windkessel`). `docs/fmu.md` lists every exported
+//! function and what it does.
+//!
+//! Features: `runtime` (default) is the layer an FMU links; `codegen` is the
+//! reader of modelDescription.xml (`description`) and the generator of a model's
+//! binding (`codegen`), for build scripts (`[build-dependencies] fmi2-layer = {
+//! default-features = false, features = ["codegen"] }`), so a build script does
+//! not compile fmi-sys.
 
+#[cfg(feature = "runtime")]
 pub mod checksum;
-pub mod export;
+#[cfg(feature = "codegen")]
+pub mod codegen;
+#[cfg(feature = "codegen")]
+pub mod description;
+mod export;
+#[cfg(feature = "runtime")]
 pub mod instance;
+#[cfg(feature = "runtime")]
 pub mod logger;
 pub mod text;
+#[cfg(feature = "runtime")]
 pub mod uri;
 pub mod variables;
 
-#[cfg(test)]
+#[cfg(all(test, feature = "runtime"))]
 mod tests;
 
+/// fmi-sys, for the symbols `export_fmi2!` emits in the model's crate.
+#[cfg(feature = "runtime")]
+pub use fmi_sys;
+
+#[cfg(feature = "runtime")]
 use std::path::PathBuf;
 
+#[cfg(feature = "runtime")]
 pub use logger::Logger;
 pub use variables::{Capabilities, Causality, Initial, Start, VarType, Variability, Variable};
 
@@ -32,6 +54,7 @@ pub enum Status {
 }
 
 impl Status {
+    #[cfg(feature = "runtime")]
     pub fn to_c(self) -> fmi_sys::fmi2::fmi2Status {
         use fmi_sys::fmi2::*;
         match self {
@@ -125,6 +148,7 @@ pub enum Phase {
     Running,
 }
 
+#[cfg(feature = "runtime")]
 /// What a model supplies to the generic layer (Reference FMUs' config.h + model.c).
 ///
 /// The generic layer has already checked, for every call: the state machine, null
