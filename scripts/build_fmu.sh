@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Builds build/TubePump.fmu: the release library as binaries/linux64/TubePump.so,
 # modelDescription.xml, resources/ (the built-in scenes as JSON) and
-# documentation/index.html (generated from modelDescription.xml).
+# documentation/index.html (generated from modelDescription.xml); and
+# build/Windkessel.fmu (crates/windkessel, the same generic FMI layer) likewise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/system_deps.sh
 # The library alone, without the CLI's dependencies (feature `cli`: clap, indicatif)
 cargo build --release --lib --no-default-features
+cargo build --release -p windkessel --lib
 
 stage=build/fmu
 rm -rf "$stage" build/TubePump.fmu
@@ -20,3 +22,14 @@ cargo run --release --quiet --no-default-features --example fmu_resources -- "$s
 python3 scripts/gen_docs.py modelDescription/modelDescription.xml > "$stage/documentation/index.html"
 (cd "$stage" && zip -q -r -X ../TubePump.fmu modelDescription.xml binaries resources documentation)
 echo "built build/TubePump.fmu ($(du -h build/TubePump.fmu | cut -f1))"
+
+wk=crates/windkessel
+stage=build/fmu-windkessel
+rm -rf "$stage" build/Windkessel.fmu
+mkdir -p "$stage/binaries/linux64" "$stage/documentation"
+cp "$wk/modelDescription/modelDescription.xml" "$stage/"
+cp target/release/libwindkessel.so "$stage/binaries/linux64/Windkessel.so"
+strip --strip-debug "$stage/binaries/linux64/Windkessel.so" 2>/dev/null || true
+python3 scripts/gen_docs.py "$wk/modelDescription/modelDescription.xml" > "$stage/documentation/index.html"
+(cd "$stage" && zip -q -r -X ../Windkessel.fmu modelDescription.xml binaries documentation)
+echo "built build/Windkessel.fmu ($(du -h build/Windkessel.fmu | cut -f1))"
