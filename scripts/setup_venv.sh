@@ -5,9 +5,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 VENV=.venv
-PACKAGES=(fmpy pytest numpy matplotlib fmu-manipulation-toolbox)
+# libcosimpy: the Open Simulation Platform's libcosim, the second co-simulation master (docs/coupling.md)
+PACKAGES=(fmpy pytest numpy matplotlib fmu-manipulation-toolbox libcosimpy)
 # import names, in the order of PACKAGES
-MODULES=(fmpy pytest numpy matplotlib fmu_manipulation_toolbox)
+MODULES=(fmpy pytest numpy matplotlib fmu_manipulation_toolbox libcosimpy)
 
 if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
