@@ -66,14 +66,14 @@ class Unit:
         self.t += h
 
     def save(self):
-        return self.fmu.getFMUState(), self.t
+        return self.fmu.getFMUstate(), self.t
 
     def restore(self, saved):
-        self.fmu.setFMUState(saved[0])
+        self.fmu.setFMUstate(saved[0])
         self.t = saved[1]
 
     def drop(self, saved):
-        self.fmu.freeFMUState(saved[0])
+        self.fmu.freeFMUstate(saved[0])
 
     def free(self):
         self.fmu.terminate()
