@@ -65,8 +65,14 @@ def main():
     for name, (tt, qq, pp) in masters.items():
         qm, pm = cosim.cycle_means(tt, qq, f, a.t_end - a.window), cosim.cycle_means(tt, pp, f, a.t_end - a.window)
         q_curve = float(np.interp(pm.mean(), heads, dQ))
-        out["coupled"][name] = {"Q": qm.mean(), "Q_spread": qm.std(), "dp": pm.mean(), "dp_spread": pm.std(), "cycles": len(qm), "Q_curve_at_dp": q_curve, "dp_over_RQ": pm.mean() / (a.R * qm.mean())}
-        print(f"{name}: Q = {qm.mean():.4f} +- {qm.std():.4f} cm3/s, dp = {pm.mean():.4f} +- {pm.std():.4f}; curve at that dp: {q_curve:.4f}; dp/(R Q) = {pm.mean() / (a.R * qm.mean()):.4f}", flush=True)
+        # the bed's balance over the window: mean Q - mean dp / R = C (dp(end) - dp(start)) / window
+        # (the compliance's filling; 0 in a strictly periodic state)
+        t0 = a.t_end - a.window
+        w0, w1 = float(np.interp(t0, tt, pp)), float(pp[-1])
+        storage = a.C * (w1 - w0) / a.window
+        out["coupled"][name] = {"Q": qm.mean(), "Q_spread": qm.std(), "dp": pm.mean(), "dp_spread": pm.std(), "cycles": len(qm), "Q_curve_at_dp": q_curve, "dp_over_RQ": pm.mean() / (a.R * qm.mean()), "storage": storage}
+        print(f"{name}: Q = {qm.mean():.4f} +- {qm.std():.4f} cm3/s, dp = {pm.mean():.4f} +- {pm.std():.4f}; curve at that dp: {q_curve:.4f}; dp/(R Q) = {pm.mean() / (a.R * qm.mean()):.4f}; "
+              f"Q - dp/R = {qm.mean() - pm.mean() / a.R:.4f} against the compliance's filling C d(dp)/window = {storage:.4f}", flush=True)
     # curvature: how far the middle head sits off the chord of the outer two
     if len(heads) >= 3:
         chord = np.interp(heads[1], [heads[0], heads[2]], [dQ[0], dQ[2]])

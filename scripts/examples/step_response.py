@@ -56,8 +56,7 @@ def main():
     R_p = -a.step / settled
     # the fluid column: rho Lz / (Lx Ly); the box from the scene in use
     scene = json.loads(p.fmu.getString([p.vr["scene_json"]])[0].decode())
-    h = p.get("h")
-    lx, ly, lz = scene["nx"] * h, scene["ny"] * h, scene["nz"] * h
+    lx, ly, lz = scene["Lx"], scene["Ly"], scene["Lz"]
     L_col = scene["rho"] * lz / (lx * ly)
     tau = L / R_p
     print(f"{a.scene}: head step {a.step} dyne/cm2 at t0 = {a.t0} s: initial slope {slope:.4g} cm3/s2 over {a.slope_window} s -> L_eff = {L:.4g} g/cm4 "

@@ -1,0 +1,119 @@
+"""Coupling stability of TubePump (fast_loop) + Windkessel (issue 11, item 4):
+explicit (Jacobi) exchange at several communication steps H per bed (C, R),
+beside the lumped estimate of coupling_theory.py (L_eff and R_p from
+docs/coupling/step_response.json and the fast_loop pump curve of
+docs/coupling/operating_point.json); then the iterated coupling (FMU states,
+secant on the head) at steps where the explicit one fails. Writes
+docs/coupling/stability.json, stability.md (the table) and stability.png.
+
+    .venv/bin/python scripts/examples/coupling_stability.py [--quick]
+
+A run is unstable when the head leaves TubePump's range (|dp| > 2e4 dyne/cm2, the
+FMU refuses it: the master stops) or when the head's swing about its mean grows
+by more than 2x from the third to the last quarter of the run.
+"""
+import argparse
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import cosim  # noqa: E402
+import coupling_theory as theory  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+OUT = ROOT / "docs" / "coupling"
+
+CASES = [
+    # C (cm5/dyne), R (dyne.s/cm5), steps H (s), run length (s)
+    (1e-4, 500.0, [0.005, 0.0075, 0.01, 0.015, 0.02, 0.03], 1.5),
+    (1e-3, 2000.0, [0.025, 0.04, 0.05, 0.07, 0.1, 0.15], 2.0),
+    (0.05, 10.0, [0.05, 0.1, 0.25], 1.5),
+]
+ITERATED = [(1e-4, 500.0, 0.02, 1.5), (1e-3, 2000.0, 0.1, 2.0)]
+
+
+def classify(r, T):
+    t, dp = r["t"], r["dp"]
+    q3 = (t >= T / 2) & (t < 3 * T / 4)
+    q4 = t >= 3 * T / 4
+    a3 = np.abs(dp[q3] - dp[q3].mean()).max()
+    a4 = np.abs(dp[q4] - dp[q4].mean()).max()
+    return a4 / a3, a4 <= 2 * a3
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="one step either side of each estimate")
+    a = ap.parse_args()
+    sr = json.loads((OUT / "step_response.json").read_text())
+    op = json.loads((OUT / "operating_point.json").read_text())
+    c = op["curve"]
+    R_p = -(c[-1]["dp"] - c[0]["dp"]) / (c[-1]["Q"] - c[0]["Q"])
+    L = sr["L_eff"]
+    print(f"L_eff = {L:.4g} g/cm4 (step response), R_p = {R_p:.4g} dyne.s/cm5 (fast_loop curve, {c[0]['dp']:g}-{c[-1]['dp']:g} dyne/cm2); step response's R_p = {sr['R_p']:.4g}", flush=True)
+    rows, traces = [], {}
+    for C, R, steps, T in CASES:
+        est = theory.max_stable_H(L, R_p, C, R)
+        est_sr = theory.max_stable_H(L, sr["R_p"], C, R)
+        for H in steps:
+            p, w = cosim.pump(), cosim.windkessel(C=C, R=R)
+            t0 = time.time()
+            try:
+                r = cosim.explicit(p, w, H, T)
+                growth, stable = classify(r, T)
+                note = f"swing x{growth:.2f} (3rd to 4th quarter)"
+            except cosim.Diverged as e:
+                stable, growth, note, r = False, None, f"diverged at t = {e.t:.3f} s: head out of range", None
+            p.free()
+            w.free()
+            rho = theory.jacobi_radius(L, R_p, C, R, H)
+            row = {"C": C, "R": R, "H": H, "T": T, "stable": bool(stable), "growth": growth, "note": note, "rho_theory": rho, "H_est": est, "H_est_step_response_Rp": est_sr, "cpu_s": time.time() - t0}
+            rows.append(row)
+            print(f"C = {C:g}, R = {R:g}, H = {H:g}: {'stable' if stable else 'UNSTABLE'} ({note}); lumped |lambda| = {rho:.3f}, estimate H_max = {est:.4g} s ({est_sr:.4g} with the step response's R_p)", flush=True)
+            if r is not None and (C, R) != (0.05, 10.0):
+                traces[f"explicit C={C:g} R={R:g} H={H:g}"] = (r["t"].tolist(), r["dp"].tolist())
+    it_rows = []
+    for C, R, H, T in ITERATED:
+        p, w = cosim.pump(), cosim.windkessel(C=C, R=R)
+        dt = 0.0005
+        try:
+            r = cosim.iterated(p, w, H, T, tol=1e-3)
+            growth, stable = classify(r, T)
+            trials = r["trials"]
+            row = {"C": C, "R": R, "H": H, "T": T, "stable": bool(stable), "growth": growth, "mean_trials": float(trials.mean()), "max_trials": int(trials.max()),
+                   "substeps_per_step": H / dt, "extra_substeps_per_step": (trials.mean() - 1) * H / dt,
+                   "fixed_point_factor": theory.fixed_point_factor(L, R_p, C, R, H), "rho_implicit_theory": theory.implicit_radius(L, R_p, C, R, H)}
+            traces[f"iterated C={C:g} R={R:g} H={H:g}"] = (r["t"].tolist(), r["dp"].tolist())
+        except cosim.Diverged as e:
+            row = {"C": C, "R": R, "H": H, "T": T, "stable": False, "note": str(e)}
+        p.free()
+        w.free()
+        it_rows.append(row)
+        print(f"iterated C = {C:g}, R = {R:g}, H = {H:g}: {row}", flush=True)
+    (OUT / "stability.json").write_text(json.dumps({"L_eff": L, "R_p": R_p, "R_p_step_response": sr["R_p"], "explicit": rows, "iterated": it_rows}, indent=1))
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    for ax, (C, R) in zip(axes, [(1e-4, 500.0), (1e-3, 2000.0)]):
+        for key, (t, dp) in traces.items():
+            if f"C={C:g} R={R:g} " in key:
+                ax.plot(t, dp, lw=1.2 if "iterated" in key else 0.8, label=key.split(" C=")[0] + " H=" + key.split("H=")[1])
+        ax.set_ylim(-20, 120)
+        ax.set_title(f"C = {C:g} cm5/dyne, R = {R:g} dyne.s/cm5")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("head dp (dyne/cm2)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(OUT / "stability.png", dpi=110)
+    cosim.cleanup()
+
+
+if __name__ == "__main__":
+    main()
