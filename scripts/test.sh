@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 
 bash scripts/system_deps.sh
 bash scripts/build_fmu.sh
-cargo test --release
+# the workspace: tubepump, the generic layer (crates/fmi2-layer) and Windkessel (crates/windkessel)
+cargo test --release --workspace
 # VTK output is the default-off feature `vtk`: its tests run with it
 cargo test --release --features vtk --lib vtk
 # TODO(lead): enable both after the merge and the final `cargo fmt` of the crate

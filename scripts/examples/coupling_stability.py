@@ -9,8 +9,12 @@ docs/coupling/stability.json, stability.md (the table) and stability.png.
     .venv/bin/python scripts/examples/coupling_stability.py [--quick]
 
 A run is unstable when the head leaves TubePump's range (|dp| > 2e4 dyne/cm2, the
-FMU refuses it: the master stops) or when the head's swing about its mean grows
-by more than 2x from the third to the last quarter of the run.
+FMU refuses it: the master stops) or when the head's largest swing about its mean
+over the run's second half is more than twice that of the same bed's reference
+run (its shortest H, inside both estimates). The head swings even when stable:
+the pump's instantaneous flow pulsates at the forcing frequency (some +-3 cm3/s
+on fast_loop at 4 Hz), and a bed with R C shorter than the period passes that on
+as R Q(t).
 """
 import argparse
 import json
@@ -30,19 +34,16 @@ OUT = ROOT / "docs" / "coupling"
 CASES = [
     # C (cm5/dyne), R (dyne.s/cm5), steps H (s), run length (s)
     (1e-4, 500.0, [0.005, 0.0075, 0.01, 0.015, 0.02, 0.03], 1.5),
-    (1e-3, 2000.0, [0.025, 0.04, 0.05, 0.07, 0.1, 0.15], 2.0),
+    (1e-3, 2000.0, [0.02, 0.04, 0.05, 0.07, 0.1, 0.15], 2.0),
     (0.05, 10.0, [0.05, 0.1, 0.25], 1.5),
 ]
 ITERATED = [(1e-4, 500.0, 0.02, 1.5), (1e-3, 2000.0, 0.1, 2.0)]
 
 
-def classify(r, T):
-    t, dp = r["t"], r["dp"]
-    q3 = (t >= T / 2) & (t < 3 * T / 4)
-    q4 = t >= 3 * T / 4
-    a3 = np.abs(dp[q3] - dp[q3].mean()).max()
-    a4 = np.abs(dp[q4] - dp[q4].mean()).max()
-    return a4 / a3, a4 <= 2 * a3
+def swing(r, T):
+    """The head's largest swing about its mean over the run's second half."""
+    late = r["dp"][r["t"] >= T / 2]
+    return float(np.abs(late - late.mean()).max())
 
 
 def main():
@@ -59,13 +60,17 @@ def main():
     for C, R, steps, T in CASES:
         est = theory.max_stable_H(L, R_p, C, R)
         est_sr = theory.max_stable_H(L, sr["R_p"], C, R)
+        ref = None
         for H in steps:
             p, w = cosim.pump(), cosim.windkessel(C=C, R=R)
             t0 = time.time()
             try:
                 r = cosim.explicit(p, w, H, T)
-                growth, stable = classify(r, T)
-                note = f"swing x{growth:.2f} (3rd to 4th quarter)"
+                sw = swing(r, T)
+                ref = sw if ref is None else ref
+                growth = sw / ref
+                stable = growth <= 2
+                note = f"head swing {sw:.4g} dyne/cm2 = {growth:.2f} x the reference (H = {steps[0]:g})"
             except cosim.Diverged as e:
                 stable, growth, note, r = False, None, f"diverged at t = {e.t:.3f} s: head out of range", None
             p.free()
@@ -82,9 +87,12 @@ def main():
         dt = 0.0005
         try:
             r = cosim.iterated(p, w, H, T, tol=1e-3)
-            growth, stable = classify(r, T)
+            ref = next(x for x in rows if (x["C"], x["R"]) == (C, R) and x["growth"] is not None)
+            ref_swing = float(ref["note"].split()[2])
+            sw = swing(r, T)
+            stable = sw <= 2 * ref_swing
             trials = r["trials"]
-            row = {"C": C, "R": R, "H": H, "T": T, "stable": bool(stable), "growth": growth, "mean_trials": float(trials.mean()), "max_trials": int(trials.max()),
+            row = {"C": C, "R": R, "H": H, "T": T, "stable": bool(stable), "swing": sw, "reference_swing": ref_swing, "mean_trials": float(trials.mean()), "max_trials": int(trials.max()),
                    "substeps_per_step": H / dt, "extra_substeps_per_step": (trials.mean() - 1) * H / dt,
                    "fixed_point_factor": theory.fixed_point_factor(L, R_p, C, R, H), "rho_implicit_theory": theory.implicit_radius(L, R_p, C, R, H)}
             traces[f"iterated C={C:g} R={R:g} H={H:g}"] = (r["t"].tolist(), r["dp"].tolist())
@@ -94,7 +102,17 @@ def main():
         w.free()
         it_rows.append(row)
         print(f"iterated C = {C:g}, R = {R:g}, H = {H:g}: {row}", flush=True)
-    (OUT / "stability.json").write_text(json.dumps({"L_eff": L, "R_p": R_p, "R_p_step_response": sr["R_p"], "explicit": rows, "iterated": it_rows}, indent=1))
+    (OUT / "stability.json").write_text(json.dumps({"L_eff": L, "R_p": R_p, "R_p_step_response": sr["R_p"], "explicit": rows, "iterated": it_rows}, indent=1, default=float))
+    lines = ["| C (cm5/dyne) | R (dyne.s/cm5) | H (s) | explicit (Jacobi) | lumped \\|lambda\\| (R_p curve) | estimate H_max, R_p from curve / step response (s) |", "|---|---|---|---|---|---|"]
+    for x in rows:
+        lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | {'stable' if x['stable'] else '**unstable**'}: {x['note']} | {x['rho_theory']:.3f} | {x['H_est']:.4g} / {x['H_est_step_response_Rp']:.4g} |")
+    lines += ["", "| C | R | H (s) | iterated | trials per step (mean, max) | substeps per step, explicit | extra substeps per step | fixed-point factor (lumped) |", "|---|---|---|---|---|---|---|---|"]
+    for x in it_rows:
+        if "mean_trials" in x:
+            lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | {'stable' if x['stable'] else 'unstable'}: swing {x['swing']:.4g} (reference {x['reference_swing']:.4g}) | {x['mean_trials']:.2f}, {x['max_trials']} | {x['substeps_per_step']:.0f} | {x['extra_substeps_per_step']:.0f} | {x['fixed_point_factor']:.2f} |")
+        else:
+            lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | failed: {x['note']} | | | | |")
+    (OUT / "stability.md").write_text("\n".join(lines) + "\n")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -105,7 +123,7 @@ def main():
         for key, (t, dp) in traces.items():
             if f"C={C:g} R={R:g} " in key:
                 ax.plot(t, dp, lw=1.2 if "iterated" in key else 0.8, label=key.split(" C=")[0] + " H=" + key.split("H=")[1])
-        ax.set_ylim(-20, 120)
+        ax.set_yscale("symlog", linthresh=100)
         ax.set_title(f"C = {C:g} cm5/dyne, R = {R:g} dyne.s/cm5")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("head dp (dyne/cm2)")

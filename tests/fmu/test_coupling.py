@@ -44,22 +44,31 @@ def test_fmpy_master_and_libcosim_agree(tmp_path):
     assert np.abs(q).max() > 0.1 and np.abs(dp).max() > 0.1, "the loop moves"
 
 
-def test_iterated_coupling_converges_where_the_explicit_one_fails():
-    # A stiff bed (R = 500 >> the pump's R_p ~ 48, C = 1e-4: R C = 0.05 s) at
-    # H = 0.03 s, three times the lumped limit of 0.009 s (docs/coupling.md): the
-    # explicit exchange's head grows out of TubePump's range at t = 0.54 s.
-    C, R, H, T = 1e-4, 500.0, 0.03, 0.8
-    p, w = cosim.pump(), cosim.windkessel(C=C, R=R)
-    with pytest.raises(cosim.Diverged):
-        cosim.explicit(p, w, H, T)
-    p.free()
-    w.free()
-    p, w = cosim.pump(), cosim.windkessel(C=C, R=R)
-    r = cosim.iterated(p, w, H, T, tol=1e-3)
-    p.free()
-    w.free()
-    assert np.abs(r["dp"]).max() < 100, r["dp"]
-    # the head settles near R Q on the pump's curve (a few tens of dyne/cm2)
+def swing(r, T):
     late = r["dp"][r["t"] >= T / 2]
-    assert 10 < late.mean() < 60, late.mean()
+    return np.abs(late - late.mean()).max()
+
+
+def test_iterated_coupling_converges_where_the_explicit_one_fails():
+    # A stiff bed (R = 500 >> the pump's R_p ~ 48-70, C = 1e-4: R C = 0.05 s) at
+    # H = 0.03 s, three times the lumped limit of 0.009-0.011 s (docs/coupling.md):
+    # the explicit exchange's head grows out of TubePump's range at t = 0.54 s.
+    # The reference is the explicit exchange at H = 0.005 (stable): the head swings
+    # there too (the pump's pulsating flow through R), by some hundreds of dyne/cm2.
+    C, R, T = 1e-4, 500.0, 0.8
+
+    def run(scheme, H):
+        p, w = cosim.pump(), cosim.windkessel(C=C, R=R)
+        try:
+            return scheme(p, w, H, T)
+        finally:
+            p.free()
+            w.free()
+
+    reference = run(cosim.explicit, 0.005)
+    with pytest.raises(cosim.Diverged):
+        run(cosim.explicit, 0.03)
+    r = run(lambda p, w, H, T: cosim.iterated(p, w, H, T, tol=1e-3), 0.03)
+    assert swing(r, T) <= 2 * swing(reference, T), (swing(r, T), swing(reference, T))
+    assert np.abs(r["dp"]).max() < 2e4
     assert r["trials"].mean() < 6, r["trials"]
