@@ -37,10 +37,18 @@ def metrics(t, q, beats_from, hr=HR, n_phase=100):
     wave = beats.mean(axis=0)
     mean = wave.mean()
     fwd = np.clip(wave, 0, None).sum()
-    rev = -np.clip(wave, None, 0).sum()
+    rev = float(-np.clip(wave, None, 0).sum()) + 0.0  # + 0.0: no "-0.0"
     dia = wave[phase >= SYSTOLE].sum()
     per_beat = beats.mean(axis=1)
+    # the raw signal over the same beats: the pump's own pulsation at its forcing
+    # frequency is not locked to the heart beat and averages out of `wave`
+    m = (t >= k0 * T - 1e-9) & (t <= (k0 + nb) * T + 1e-9)
+    raw = q[m]
+    raw_fwd = np.clip(raw, 0, None).sum()
+    raw_rev = float(-np.clip(raw, None, 0).sum()) + 0.0
     return {
+        "raw_PI": float((raw.max() - raw.min()) / mean) if mean != 0 else float("nan"),
+        "raw_backflow_pct": float(100 * raw_rev / raw_fwd) if raw_fwd > 0 else float("nan"),
         "beats": int(nb),
         "mean_cm3_s": float(mean),
         "mean_mL_min": float(60 * mean),
@@ -76,11 +84,11 @@ def main():
         m["mean_head"] = float(np.mean(r["dp"][r["t"] >= t_end - a.beats / HR]))
         results["runs"][f"{f:g}"] = m
         traces[f] = r
-        print(f"f = {f:g} Hz: mean {m['mean_mL_min']:.1f} mL/min (beat means spread {m['beat_mean_spread_mL_min']:.1f}), PI {m['PI']:.2f}, backflow {m['backflow_pct']:.1f}%, diastolic {m['diastolic_pct']:.1f}%, mean head {m['mean_head']:.2f} dyne/cm2", flush=True)
+        print(f"f = {f:g} Hz: mean {m['mean_mL_min']:.1f} mL/min (beat means spread {m['beat_mean_spread_mL_min']:.1f}), PI {m['PI']:.2f} (raw {m['raw_PI']:.2f}), backflow {m['backflow_pct']:.1f}% (raw {m['raw_backflow_pct']:.1f}%), diastolic {m['diastolic_pct']:.1f}%, mean head {m['mean_head']:.2f} dyne/cm2", flush=True)
     (OUT / "graft.json").write_text(json.dumps(results, indent=1))
-    lines = ["| pump f (Hz) | mean flow (mL/min) | beat-to-beat spread (mL/min) | PI | backflow (%) | diastolic share (%) | mean head p_bed - p_source (dyne/cm2) |", "|---|---|---|---|---|---|---|"]
+    lines = ["| pump f (Hz) | mean flow (mL/min) | beat-to-beat spread (mL/min) | PI (beat-averaged) | backflow (%, beat-averaged) | diastolic share (%) | PI, raw | backflow (%), raw | mean head p_bed - p_source (dyne/cm2) |", "|---|---|---|---|---|---|---|---|---|"]
     for f, m in results["runs"].items():
-        lines.append(f"| {f} | {m['mean_mL_min']:.1f} | {m['beat_mean_spread_mL_min']:.1f} | {m['PI']:.2f} | {m['backflow_pct']:.1f} | {m['diastolic_pct']:.1f} | {m['mean_head']:.2f} |")
+        lines.append(f"| {f} | {m['mean_mL_min']:.1f} | {m['beat_mean_spread_mL_min']:.1f} | {m['PI']:.2f} | {m['backflow_pct']:.1f} | {m['diastolic_pct']:.1f} | {m['raw_PI']:.2f} | {m['raw_backflow_pct']:.1f} | {m['mean_head']:.2f} |")
     (OUT / "graft.md").write_text("\n".join(lines) + "\n")
     import matplotlib
 
