@@ -137,3 +137,17 @@ def test_source_waveform_is_the_scaled_shape(wk):
     ps = np.array(ps)
     assert abs(ps.mean() - 3e-4 * 124000) < 1e-6 * 124000
     assert abs((ps.max() - ps.min()) - 3e-4 * 53300) < 0.01 * 3e-4 * 53300
+
+
+def test_two_instances_in_one_process_are_independent(wk):
+    # no global state: two beds with different R stepped in turn keep their own
+    # pressures (each against its own analytic value)
+    a, b = wk("wk-a"), wk("wk-b")
+    a.initialize(R=10.0, flow=1.0)
+    b.initialize(R=40.0, flow=1.0)
+    for _ in range(5):
+        a.step(0.1)
+        b.step(0.1)
+    for s, R in [(a, 10.0), (b, 40.0)]:
+        expected = R * (1 - math.exp(-s.t / (R * 0.05)))
+        assert abs(s.get("pressure_head") - expected) < 1e-12 * R
