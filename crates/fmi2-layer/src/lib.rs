@@ -1,23 +1,45 @@
-//! The generic FMI 2.0 co-simulation layer: the C ABI (`export`), the instance
+//! The generic FMI 2.0 co-simulation layer: the C ABI (`export_fmi2!`), the instance
 //! state machine and argument checks (`instance`), the logger (`logger`), and the
 //! variable attributes every model shares (`variables`). It never touches physics:
 //! a model plugs in by implementing [`FmiModel`] (as Reference FMUs' `model.c`
-//! does), and `src/model.rs` is the one implementation, bound to the exports in
-//! `export.rs`. `docs/fmu.md` lists every exported function and what it does.
+//! does) and invoking [`export_fmi2!`] once in its cdylib, which emits the
+//! `#[no_mangle]` symbols there. Two FMUs use it: TubePump (the tubepump crate)
+//! and Windkessel (`crates/windkessel`). `docs/fmu.md` lists every exported
+//! function and what it does.
+//!
+//! Features: `runtime` (default) is the layer an FMU links; `codegen` is the
+//! reader of modelDescription.xml (`description`) and the generator of a model's
+//! binding (`codegen`), for build scripts (`[build-dependencies] fmi2-layer = {
+//! default-features = false, features = ["codegen"] }`), so a build script does
+//! not compile fmi-sys.
 
+#[cfg(feature = "runtime")]
 pub mod checksum;
-pub mod export;
+#[cfg(feature = "codegen")]
+pub mod codegen;
+#[cfg(feature = "codegen")]
+pub mod description;
+mod export;
+#[cfg(feature = "runtime")]
 pub mod instance;
+#[cfg(feature = "runtime")]
 pub mod logger;
 pub mod text;
+#[cfg(feature = "runtime")]
 pub mod uri;
 pub mod variables;
 
-#[cfg(test)]
+#[cfg(all(test, feature = "runtime"))]
 mod tests;
 
+/// fmi-sys, for the symbols `export_fmi2!` emits in the model's crate.
+#[cfg(feature = "runtime")]
+pub use fmi_sys;
+
+#[cfg(feature = "runtime")]
 use std::path::PathBuf;
 
+#[cfg(feature = "runtime")]
 pub use logger::Logger;
 pub use variables::{Capabilities, Causality, Initial, Start, VarType, Variability, Variable};
 
@@ -32,6 +54,7 @@ pub enum Status {
 }
 
 impl Status {
+    #[cfg(feature = "runtime")]
     pub fn to_c(self) -> fmi_sys::fmi2::fmi2Status {
         use fmi_sys::fmi2::*;
         match self {
@@ -105,14 +128,26 @@ pub struct ModelError {
 
 impl ModelError {
     pub fn error(message: impl Into<String>) -> ModelError {
-        ModelError { status: Status::Error, message: message.into(), refused: false }
+        ModelError {
+            status: Status::Error,
+            message: message.into(),
+            refused: false,
+        }
     }
     pub fn discard(message: impl Into<String>) -> ModelError {
-        ModelError { status: Status::Discard, message: message.into(), refused: false }
+        ModelError {
+            status: Status::Discard,
+            message: message.into(),
+            refused: false,
+        }
     }
     /// fmi2Error for arguments the model refuses without doing anything.
     pub fn refused(message: impl Into<String>) -> ModelError {
-        ModelError { status: Status::Error, message: message.into(), refused: true }
+        ModelError {
+            status: Status::Error,
+            message: message.into(),
+            refused: true,
+        }
     }
 }
 
@@ -125,6 +160,7 @@ pub enum Phase {
     Running,
 }
 
+#[cfg(feature = "runtime")]
 /// What a model supplies to the generic layer (Reference FMUs' config.h + model.c).
 ///
 /// The generic layer has already checked, for every call: the state machine, null
@@ -144,13 +180,23 @@ pub trait FmiModel: Sized {
     fn variables() -> &'static [Variable];
     /// A new instance holding the start values; `resources` is the FMU's resources folder.
     fn instantiate(resources: Option<PathBuf>) -> Self;
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>, log: &Logger) -> Result<(), ModelError>;
+    fn setup_experiment(
+        &mut self,
+        start_time: f64,
+        stop_time: Option<f64>,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
     /// Called by fmi2ExitInitializationMode; an error keeps the instance in initialization mode.
     fn exit_initialization(&mut self, log: &Logger) -> Result<(), ModelError>;
     /// The value of variable `index` (initialization mode and later).
     fn get(&mut self, index: usize, log: &Logger) -> Result<Value, ModelError>;
     /// Sets all the values or none of them.
-    fn set(&mut self, items: &[(usize, Value)], phase: Phase, log: &Logger) -> Result<(), ModelError>;
+    fn set(
+        &mut self,
+        items: &[(usize, Value)],
+        phase: Phase,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
     /// The communication time the model stands at.
     fn time(&self) -> f64;
     /// Advances from `t` by `h`; on failure the model is back at `t`.
@@ -161,7 +207,12 @@ pub trait FmiModel: Sized {
     fn check_snapshot(&self, snapshot: &Self::Snapshot, phase: Phase) -> Result<(), ModelError>;
     /// Restores a snapshot after every check (those of `check_snapshot` and those
     /// that need the model); a refused one leaves the model exactly as it was.
-    fn restore(&mut self, snapshot: &Self::Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError>;
+    fn restore(
+        &mut self,
+        snapshot: &Self::Snapshot,
+        phase: Phase,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
     fn snapshot_to_bytes(snapshot: &Self::Snapshot) -> Vec<u8>;
     fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String>;
 }
