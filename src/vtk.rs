@@ -206,7 +206,8 @@ mod tests {
         write_state(&dir, &scene, &state).unwrap();
         let back = Vtk::import(dir.join("wall.vtk")).unwrap();
         let (n, _, _) = polys(&back);
-        assert_eq!(n as usize, (scene.m2 - 1) * scene.m1);
+        let t = scene.tube().unwrap();
+        assert_eq!(n as usize, (t.m2 - 1) * t.m1);
         assert!(dir.join("velocity.vtk").metadata().unwrap().len() as usize > 3 * 8 * state.nx * state.ny * state.nz);
         assert!(!dir.join("tracers.vtk").exists(), "no tracers, no tracers.vtk");
         std::fs::remove_dir_all(&dir).unwrap();
