@@ -58,7 +58,10 @@ fn main() {
             v[v.len() / 2]
         };
         let (f, k) = (median(&mut fmu), median(&mut core));
-        println!("fast, 10 substeps per call, {rounds} rounds: fmi2DoStep + outputs {f:.3} ms, core {k:.3} ms, FMU/core {:.4}", f / k);
+        println!(
+            "fast, 10 substeps per call, {rounds} rounds: fmi2DoStep + outputs {f:.3} ms, core {k:.3} ms, FMU/core {:.4}",
+            f / k
+        );
         assert!(sink.is_finite() && values.iter().all(|v| v.is_finite()));
     }
 }

@@ -20,11 +20,25 @@ fn main() {
         let d = sim.diagnostics();
         if d.t >= next {
             next += t_end / 10.0;
-            println!("t={:.3} area={:.5} cyc={} mean={:?} cycle={:?} vol={:.4} wall={:.4} cfl={:.3} uz={:.4}", d.t, d.volume_change, d.cycles,
+            println!(
+                "t={:.3} area={:.5} cyc={} mean={:?} cycle={:?} vol={:.4} wall={:.4} cfl={:.3} uz={:.4}",
+                d.t,
+                d.volume_change,
+                d.cycles,
                 d.mean_flux.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(),
-                d.cycle_mean_flux.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(), d.volume_change, d.wall_displacement, d.cfl, d.mean_uz);
+                d.cycle_mean_flux.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(),
+                d.volume_change,
+                d.wall_displacement,
+                d.cfl,
+                d.mean_uz
+            );
         }
     }
     let d = sim.diagnostics();
-    println!("steps {} wall {:.2}s ms/step {:.3}", d.step, t0.elapsed().as_secs_f64(), 1e3 * t0.elapsed().as_secs_f64() / d.step as f64);
+    println!(
+        "steps {} wall {:.2}s ms/step {:.3}",
+        d.step,
+        t0.elapsed().as_secs_f64(),
+        1e3 * t0.elapsed().as_secs_f64() / d.step as f64
+    );
 }

@@ -13,9 +13,11 @@ fn regions(pool: &rayon::ThreadPool, gap: Duration) -> Vec<f64> {
         let t0 = Instant::now();
         while t0.elapsed() < gap {}
         let t = Instant::now();
-        pool.install(|| (0..2).into_par_iter().for_each(|i| {
-            std::hint::black_box(i);
-        }));
+        pool.install(|| {
+            (0..2).into_par_iter().for_each(|i| {
+                std::hint::black_box(i);
+            })
+        });
         ts.push(t.elapsed().as_secs_f64() * 1e6);
     }
     ts.sort_by(|a, b| a.total_cmp(b));

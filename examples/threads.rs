@@ -4,7 +4,14 @@ use tubepump::{Scene, Simulation};
 fn main() {
     let name = std::env::args().nth(1).unwrap_or("paper".into());
     let steps: usize = std::env::args().nth(2).map_or(20, |s| s.parse().unwrap());
-    let mut sims: Vec<Simulation> = [1, 2].iter().map(|&t| { let mut s = Scene::load(&name).unwrap(); s.threads = t; Simulation::new(s).unwrap() }).collect();
+    let mut sims: Vec<Simulation> = [1, 2]
+        .iter()
+        .map(|&t| {
+            let mut s = Scene::load(&name).unwrap();
+            s.threads = t;
+            Simulation::new(s).unwrap()
+        })
+        .collect();
     let mut times = [Vec::new(), Vec::new()];
     for _ in 0..steps {
         for (k, sim) in sims.iter_mut().enumerate() {

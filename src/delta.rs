@@ -176,14 +176,7 @@ impl Spreader {
         let axis = if grid.nz >= 4 * BLOCK { 2 } else { 0 };
         let n = if axis == 2 { grid.nz } else { grid.nx };
         let nblocks = (n / BLOCK).max(1);
-        Spreader {
-            axis,
-            nblocks,
-            start: vec![0; nblocks + 1],
-            order: vec![0; points],
-            fill: vec![0; nblocks],
-            threads,
-        }
+        Spreader { axis, nblocks, start: vec![0; nblocks + 1], order: vec![0; points], fill: vec![0; nblocks], threads }
     }
 
     /// The block of plane `p` (every block `BLOCK` planes, the last the rest).
@@ -459,7 +452,12 @@ mod tests {
                     for c in 0..3 {
                         let (a, b) = (one.components()[c], two.components()[c]);
                         if let Some(i) = (0..a.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
-                            panic!("n = {n} ({}), round {round}: component {c} node {i}: {:e} on one thread, {:e} on two", if axis_z { "z" } else { "x" }, a[i], b[i]);
+                            panic!(
+                                "n = {n} ({}), round {round}: component {c} node {i}: {:e} on one thread, {:e} on two",
+                                if axis_z { "z" } else { "x" },
+                                a[i],
+                                b[i]
+                            );
                         }
                     }
                 }

@@ -12,7 +12,10 @@ pub enum Error {
         allowed: String,
     },
     /// A key that no scene has.
-    UnknownKey { key: String, known: String },
+    UnknownKey {
+        key: String,
+        known: String,
+    },
     /// A scene or state text that could not be read.
     Parse(String),
     /// The run blew up: what grew, when, and with which dt.
@@ -31,11 +34,7 @@ pub enum Error {
 
 impl Error {
     pub fn invalid(key: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Error {
-        Error::InvalidParameter {
-            key: key.to_string(),
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+        Error::InvalidParameter { key: key.to_string(), value: value.to_string(), allowed: allowed.into() }
     }
 }
 

@@ -102,9 +102,11 @@ impl Settings {
     /// The first fixed parameter in which two settings differ (value, or whether
     /// the user set it): they build different simulations.
     fn differs_from(&self, other: &Settings) -> Option<Var> {
-        Values::SETTABLE.iter().copied().filter(|&v| shapes_simulation(v)).find(|&v| {
-            self.values.get(v) != other.values.get(v) || self.user_set.has(v) != other.user_set.has(v)
-        })
+        Values::SETTABLE
+            .iter()
+            .copied()
+            .filter(|&v| shapes_simulation(v))
+            .find(|&v| self.values.get(v) != other.values.get(v) || self.user_set.has(v) != other.user_set.has(v))
     }
 
     fn builds_like(&self, other: &Settings) -> bool {
@@ -223,9 +225,9 @@ pub fn effective_scene(settings: &Settings, resources: Option<&Path>) -> Result<
     let set = |var: Var| settings.user_set.has(var);
     let mut scene = resolve_scene(&v.scene, resources).map_err(ModelError::error)?;
     if set(Var::Resolution) && v.resolution != 1.0 {
-        scene = scene.refined(v.resolution).map_err(|e| {
-            ModelError::error(format!("`resolution` = {}: {}", num(v.resolution), describe(&e)))
-        })?;
+        scene = scene
+            .refined(v.resolution)
+            .map_err(|e| ModelError::error(format!("`resolution` = {}: {}", num(v.resolution), describe(&e))))?;
     }
     let mut overrides: Vec<(Var, &str, String)> = Vec::new();
     for (var, key) in SCENE_KEYS {
@@ -272,9 +274,7 @@ pub fn effective_scene(settings: &Settings, resources: Option<&Path>) -> Result<
     let f = pick(Var::Frequency, v.frequency, f0);
     let a = pick(Var::Amplitude, v.amplitude, a0);
     let d = pick(Var::Duty, v.duty, d0);
-    scene
-        .check_forcing(f, a, d)
-        .map_err(|e| ModelError::error(format!("{} (scene {})", describe(&e), short(&scene.name))))?;
+    scene.check_forcing(f, a, d).map_err(|e| ModelError::error(format!("{} (scene {})", describe(&e), short(&scene.name))))?;
     scene.put_forcing(f, a, d);
     // the head: the user's where set (a scene without a baffle takes only 0)
     if set(Var::PressureHead) {
@@ -490,9 +490,8 @@ impl FmiModel for TubePump {
     fn set(&mut self, items: &[(usize, Value)], _phase: Phase, _log: &Logger) -> Result<(), ModelError> {
         let before = self.settings.clone();
         for (index, value) in items {
-            let result = Var::from_index(*index)
-                .ok_or_else(|| ModelError::error(format!("no variable {index}")))
-                .and_then(|var| {
+            let result =
+                Var::from_index(*index).ok_or_else(|| ModelError::error(format!("no variable {index}"))).and_then(|var| {
                     check_setting(var, value, self.resources.as_deref())?;
                     if let (Some(i), Value::Real(x)) = (INPUTS.iter().position(|&v| v == var), value) {
                         // Against the scene in use (the amplitude is bounded by its tube
@@ -642,11 +641,9 @@ impl FmiModel for TubePump {
 
     fn save(&mut self, _log: &Logger) -> Result<Snapshot, ModelError> {
         let run = match &self.run {
-            Some(r) if r.built_from.builds_like(&self.settings) => Some(RunSnapshot {
-                scene_json: r.scene.to_json(),
-                built_from: r.built_from.clone(),
-                state: r.sim.save_state(),
-            }),
+            Some(r) if r.built_from.builds_like(&self.settings) => {
+                Some(RunSnapshot { scene_json: r.scene.to_json(), built_from: r.built_from.clone(), state: r.sim.save_state() })
+            }
             // not built, or to be built again: the settings say everything
             _ => None,
         };
@@ -666,9 +663,8 @@ impl FmiModel for TubePump {
                 let built = if reuse {
                     None
                 } else {
-                    let sim = Simulation::new(scene.clone()).map_err(|e| {
-                        ModelError::error(format!("cannot build the state's simulation: {}", describe(&e)))
-                    })?;
+                    let sim = Simulation::new(scene.clone())
+                        .map_err(|e| ModelError::error(format!("cannot build the state's simulation: {}", describe(&e))))?;
                     Some(Run { step_start: sim.save_state(), sim, scene, built_from: rs.built_from.clone() })
                 };
                 let target = built.as_ref().or(self.run.as_ref()).expect("built or reused");
@@ -719,7 +715,8 @@ mod tests {
     use crate::fmi::{Initial, Start, VarType};
 
     fn xml() -> description::ModelDescription {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
         description::parse(&text).unwrap()
     }
 
@@ -810,8 +807,12 @@ mod tests {
         // with its type from a built simulation (fast scene).
         let log = Logger::silent();
         let mut m = TubePump::instantiate(None);
-        m.set(&[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))], Phase::Setup, &log)
-            .unwrap();
+        m.set(
+            &[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))],
+            Phase::Setup,
+            &log,
+        )
+        .unwrap();
         m.exit_initialization(&log).unwrap();
         m.do_step(0.0, 0.008, &log).unwrap();
         for var in Var::ALL {
@@ -913,8 +914,7 @@ mod tests {
         let s = m.effective_scene().unwrap();
         assert_eq!((s.forcing().0, s.mu), (2.45, 0.02), "never set: the scene's");
         // 4 Hz and 0.01 are the start values: set by the user, they still win
-        m.set(&[(Var::Frequency as usize, Value::Real(4.0)), (Var::Mu as usize, Value::Real(0.01))], Phase::Setup, &log)
-            .unwrap();
+        m.set(&[(Var::Frequency as usize, Value::Real(4.0)), (Var::Mu as usize, Value::Real(0.01))], Phase::Setup, &log).unwrap();
         let s = m.effective_scene().unwrap();
         assert_eq!((s.forcing().0, s.mu), (4.0, 0.01));
         // and the simulation runs with them
@@ -937,7 +937,11 @@ mod tests {
         let mut m = TubePump::instantiate(None);
         m.set(&[(Var::Scene as usize, Value::String(s.to_json()))], Phase::Setup, &log).unwrap();
         let e = m.exit_initialization(&log).unwrap_err();
-        assert!(e.message.contains("`threads`") && e.message.contains("1024") && e.message.contains("0 (all cores) to 64"), "{}", e.message);
+        assert!(
+            e.message.contains("`threads`") && e.message.contains("1024") && e.message.contains("0 (all cores) to 64"),
+            "{}",
+            e.message
+        );
     }
 
     #[test]
@@ -956,8 +960,12 @@ mod tests {
 
     fn fast_model(log: &Logger) -> TubePump {
         let mut m = TubePump::instantiate(None);
-        m.set(&[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))], Phase::Setup, log)
-            .unwrap();
+        m.set(
+            &[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))],
+            Phase::Setup,
+            log,
+        )
+        .unwrap();
         m.exit_initialization(log).unwrap();
         m
     }
@@ -1037,4 +1045,3 @@ mod tests {
         assert!(TubePump::snapshot_from_bytes(&bytes).unwrap_err().contains("after its end"));
     }
 }
-

@@ -59,7 +59,6 @@ impl<T> Shared<T> {
     }
 }
 
-
 /// Defines a function whose body is compiled twice: as written (SSE2, the
 /// x86-64 baseline) and for AVX2, chosen at run time by the processor (4 f64
 /// lanes instead of 2). No FMA is enabled, so both give the same rounding.

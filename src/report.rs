@@ -56,23 +56,29 @@ impl Column {
 #[derive(Debug)]
 pub enum ReportError {
     /// A diagnostic that is NaN or infinite: the run has gone wrong.
-    NonFinite { column: String, value: f64, step: u64, t: f64 },
+    NonFinite {
+        column: String,
+        value: f64,
+        step: u64,
+        t: f64,
+    },
     /// The diagnostics changed shape (station count, tracers) within a run.
-    ShapeChanged { expected: usize, found: usize },
+    ShapeChanged {
+        expected: usize,
+        found: usize,
+    },
     Io(std::io::Error),
 }
 
 impl fmt::Display for ReportError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ReportError::NonFinite { column, value, step, t } => write!(
-                f,
-                "diagnostic `{column}` is {value} at t = {t} s (step {step}); the row is not written"
-            ),
-            ReportError::ShapeChanged { expected, found } => write!(
-                f,
-                "the diagnostics changed shape within a run: {found} values where the header has {expected} columns"
-            ),
+            ReportError::NonFinite { column, value, step, t } => {
+                write!(f, "diagnostic `{column}` is {value} at t = {t} s (step {step}); the row is not written")
+            }
+            ReportError::ShapeChanged { expected, found } => {
+                write!(f, "the diagnostics changed shape within a run: {found} values where the header has {expected} columns")
+            }
             ReportError::Io(e) => write!(f, "could not write the CSV: {e}"),
         }
     }
@@ -112,12 +118,7 @@ pub fn station_labels(station_z: &[f64]) -> Vec<String> {
 /// The columns for diagnostics shaped like `d`, in the order rows write them.
 pub fn columns(d: &Diagnostics, dim: Dimension) -> Vec<Column> {
     let labels = station_labels(&d.station_z);
-    let mut c = vec![
-        Column::new("t", "s"),
-        Column::new("step", "1"),
-        Column::new("phase", "cycles"),
-        Column::new("dt", "s"),
-    ];
+    let mut c = vec![Column::new("t", "s"), Column::new("step", "1"), Column::new("phase", "cycles"), Column::new("dt", "s")];
     let per_station: [(&str, &'static str); 5] = [
         ("flux", "cm3/s"),
         ("mean_flux", "cm3/s"),

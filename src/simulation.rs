@@ -2,7 +2,9 @@
 //! whole state.
 
 use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
-use crate::diagnostics::{enclosed_volume, pump_power, CycleMarks, LoopCycle, LoopDiagnostics, Measures, Mixing, StepView, Stations};
+use crate::diagnostics::{
+    enclosed_volume, pump_power, CycleMarks, LoopCycle, LoopDiagnostics, Measures, Mixing, Stations, StepView,
+};
 use crate::fluid::solver::FluidSolver;
 use crate::fluid::ForceDensity;
 use crate::grid::Grid;
@@ -265,7 +267,13 @@ impl Simulation {
         }
         if !self.tracers.is_empty() {
             compute_stencils_parallel(&self.grid, &self.tracers, &mut self.tracer_stencils, self.threads);
-            interpolate_velocity_parallel(&self.grid, &self.tracer_stencils, &self.u, &mut self.velocity_at_tracers, self.threads);
+            interpolate_velocity_parallel(
+                &self.grid,
+                &self.tracer_stencils,
+                &self.u,
+                &mut self.velocity_at_tracers,
+                self.threads,
+            );
             let box_len = [self.grid.lx, self.grid.ly, self.grid.lz];
             for (x, v) in self.tracers.iter_mut().zip(&self.velocity_at_tracers) {
                 for q in 0..3 {

@@ -9,8 +9,8 @@
 use std::path::Path;
 
 use vtkio::model::{
-    Attribute, Attributes, ByteOrder, DataArray, DataSet, ElementType, Extent, ImageDataPiece, IOBuffer, Piece,
-    PolyDataPiece, Version, VertexNumbers, Vtk,
+    Attribute, Attributes, ByteOrder, DataArray, DataSet, ElementType, Extent, IOBuffer, ImageDataPiece, Piece, PolyDataPiece,
+    Version, VertexNumbers, Vtk,
 };
 
 use crate::{Error, Scene, State};
@@ -48,8 +48,7 @@ pub fn wall(points: &[[f64; 3]], m1: usize, m2: usize, axis_radius: Option<([f64
     }
     let mut point = Vec::new();
     if let Some((axis, r)) = axis_radius {
-        let disp: Vec<f64> =
-            points.iter().map(|p| r - ((p[0] - axis[0]).powi(2) + (p[1] - axis[1]).powi(2)).sqrt()).collect();
+        let disp: Vec<f64> = points.iter().map(|p| r - ((p[0] - axis[0]).powi(2) + (p[1] - axis[1]).powi(2)).sqrt()).collect();
         point.push(Attribute::DataArray(DataArray::scalars("displacement", 1).with_data(disp)));
     }
     poly_vtk(

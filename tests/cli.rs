@@ -126,8 +126,21 @@ fn save_state_writes_json_with_the_documented_fields() {
     let fast = Scene::fast();
     // docs/state.md, "Fields"
     for key in [
-        "version", "nx", "ny", "nz", "t", "step", "phase", "frequency", "amplitude", "duty", "u", "points", "tracers",
-        "diagnostics", "cycle_marks",
+        "version",
+        "nx",
+        "ny",
+        "nz",
+        "t",
+        "step",
+        "phase",
+        "frequency",
+        "amplitude",
+        "duty",
+        "u",
+        "points",
+        "tracers",
+        "diagnostics",
+        "cycle_marks",
     ] {
         assert!(v.get(key).is_some(), "state lacks `{key}`");
     }
@@ -159,8 +172,16 @@ fn a_run_restored_from_a_saved_state_ends_where_an_unbroken_run_ends() {
     let (a, b, c) = (scratch("first3.json"), scratch("then2.json"), scratch("all5.json"));
     ok(&tubepump(&["run", "--scene", "fast", "--steps", "3", "--save-state", a.to_str().unwrap(), "-q"]));
     ok(&tubepump(&[
-        "run", "--scene", "fast", "--steps", "2", "--restore-state", a.to_str().unwrap(), "--save-state",
-        b.to_str().unwrap(), "-q",
+        "run",
+        "--scene",
+        "fast",
+        "--steps",
+        "2",
+        "--restore-state",
+        a.to_str().unwrap(),
+        "--save-state",
+        b.to_str().unwrap(),
+        "-q",
     ]));
     ok(&tubepump(&["run", "--scene", "fast", "--steps", "5", "--save-state", c.to_str().unwrap(), "-q"]));
     let read = |p: &PathBuf| -> State { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
@@ -173,8 +194,18 @@ fn an_unstable_run_exits_non_zero_saying_so_and_writes_no_nan_rows() {
     let state = scratch("unstable.json");
     // fast holds dt = 0.012 and blew up at 0.016 (METHOD.md section 8): 0.03 fails within a few steps
     let out = tubepump(&[
-        "run", "--scene", "fast", "--t-end", "0.6", "--set", "dt=0.03", "--csv", csv.to_str().unwrap(), "--save-state",
-        state.to_str().unwrap(), "-q",
+        "run",
+        "--scene",
+        "fast",
+        "--t-end",
+        "0.6",
+        "--set",
+        "dt=0.03",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--save-state",
+        state.to_str().unwrap(),
+        "-q",
     ]);
     assert!(!out.status.success(), "an unstable run succeeded:\n{}", text(&out.stdout));
     let err = text(&out.stderr);

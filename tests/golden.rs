@@ -75,12 +75,7 @@ fn run_case(name: &str, case: &Value) -> Check {
         }
     }
     if let Some(v) = case.get("max_abs_X_minus_X0") {
-        let got = sim
-            .points()
-            .iter()
-            .zip(&x0)
-            .flat_map(|(x, y)| (0..3).map(move |q| (x[q] - y[q]).abs()))
-            .fold(0.0, f64::max);
+        let got = sim.points().iter().zip(&x0).flat_map(|(x, y)| (0..3).map(move |q| (x[q] - y[q]).abs())).fold(0.0, f64::max);
         c.value("max_abs_X_minus_X0", got, v.as_f64().unwrap(), 0.0);
     }
     if let Some(q) = case.get("Q") {
@@ -152,7 +147,10 @@ fn check_loop(case: &Value, sim: &Simulation, c: &mut Check) {
     let tol = 1e-10 * want("max_abs_u") * lx * ly;
     let got = l.plane_flux_deviation;
     let wanted = want("plane_flux_minus_Q_loop_max_abs");
-    println!("plane_flux_minus_Q_loop_max_abs: got {got:.6e}, want {wanted:.6e}, abs diff {:.2e} (tol {tol:.1e}; Q_loop {q_scale:.3})", (got - wanted).abs());
+    println!(
+        "plane_flux_minus_Q_loop_max_abs: got {got:.6e}, want {wanted:.6e}, abs diff {:.2e} (tol {tol:.1e}; Q_loop {q_scale:.3})",
+        (got - wanted).abs()
+    );
     if !((got - wanted).abs() <= tol) {
         c.failures.push(format!("plane_flux_minus_Q_loop_max_abs: got {got:e}, want {wanted:e}"));
     }

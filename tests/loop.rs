@@ -45,7 +45,14 @@ fn in_a_steady_state_the_structure_carries_the_load() {
     let l = d.looped.as_ref().unwrap();
     let g = c.grid();
     let load = dp * g.lx * g.ly;
-    println!("t = 1 s: sum F w = {} dyne (dp Lx Ly = {load}), baffle {} dyne, sag {} cm (dp/kappa_bf = {}), Q_loop {}", d.wall_force_z, l.baffle_force_z, l.baffle_dz_mean, dp / 4e5, l.flow);
+    println!(
+        "t = 1 s: sum F w = {} dyne (dp Lx Ly = {load}), baffle {} dyne, sag {} cm (dp/kappa_bf = {}), Q_loop {}",
+        d.wall_force_z,
+        l.baffle_force_z,
+        l.baffle_dz_mean,
+        dp / 4e5,
+        l.flow
+    );
     assert!((d.wall_force_z - load).abs() <= 0.01 * load, "sum F w {} vs dp Lx Ly {load}", d.wall_force_z);
     let sag = dp / c.scene().baffle().unwrap().kappa_bf;
     assert!((l.baffle_dz_mean + sag).abs() <= 0.02 * sag, "baffle sag {} vs -dp/kappa_bf {}", l.baffle_dz_mean, -sag);

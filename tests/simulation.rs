@@ -102,7 +102,9 @@ fn the_guard_stops_an_unstable_run_and_names_what_grew() {
 #[test]
 fn a_refused_forcing_changes_nothing() {
     let mut c = sim(Scene::fast());
-    for (f, a, d, key) in [(f64::NAN, 0.64, 0.5, "`f`"), (4.0, 0.9, 0.5, "`a`"), (4.0, 0.64, 0.0, "`d`"), (-1.0, 0.64, 0.5, "`f`")] {
+    for (f, a, d, key) in
+        [(f64::NAN, 0.64, 0.5, "`f`"), (4.0, 0.9, 0.5, "`a`"), (4.0, 0.64, 0.0, "`d`"), (-1.0, 0.64, 0.5, "`f`")]
+    {
         let msg = c.set_forcing(f, a, d).unwrap_err().to_string();
         assert!(msg.contains(key), "{msg}");
         assert_eq!(c.forcing(), (4.0, 0.64, 0.5));
@@ -192,7 +194,11 @@ fn momentum_changes_by_the_wall_force_plus_the_advection_term() {
         // and over the whole run, through the accumulated impulses
         let d = c.diagnostics();
         let total = d.wall_impulse_z + d.advection_impulse_z;
-        assert!((momentum(&c) - total).abs() <= 1e-9 * (d.wall_impulse_z.abs() + d.advection_impulse_z.abs()).max(1e-6), "{advection}: P {} vs impulses {total}", momentum(&c));
+        assert!(
+            (momentum(&c) - total).abs() <= 1e-9 * (d.wall_impulse_z.abs() + d.advection_impulse_z.abs()).max(1e-6),
+            "{advection}: P {} vs impulses {total}",
+            momentum(&c)
+        );
         if advection == "upwind" {
             assert!(adv_seen > 0.0, "upwind should not conserve momentum exactly");
         } else {

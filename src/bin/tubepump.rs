@@ -196,8 +196,23 @@ mod tests {
     #[test]
     fn run_takes_the_documented_options() {
         let cli = Cli::try_parse_from([
-            "tubepump", "run", "--scene", "fast", "--t-end", "2", "--set", "frequency=4", "--set", "dt=0.002",
-            "--csv", "out.csv", "--every", "5", "--save-state", "s.json", "--quiet",
+            "tubepump",
+            "run",
+            "--scene",
+            "fast",
+            "--t-end",
+            "2",
+            "--set",
+            "frequency=4",
+            "--set",
+            "dt=0.002",
+            "--csv",
+            "out.csv",
+            "--every",
+            "5",
+            "--save-state",
+            "s.json",
+            "--quiet",
         ])
         .unwrap();
         let Command::Run(a) = cli.command else { panic!("not run") };
@@ -220,8 +235,8 @@ mod tests {
 
     #[test]
     fn bench_lists_split_at_commas() {
-        let cli = Cli::try_parse_from(["tubepump", "bench", "--scenes", "fast,paper", "--threads", "1,2,4", "--steps", "7"])
-            .unwrap();
+        let cli =
+            Cli::try_parse_from(["tubepump", "bench", "--scenes", "fast,paper", "--threads", "1,2,4", "--steps", "7"]).unwrap();
         let Command::Bench(a) = cli.command else { panic!("not bench") };
         assert_eq!(a.scenes, ["fast", "paper"]);
         assert_eq!(a.threads, [1, 2, 4]);

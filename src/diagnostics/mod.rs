@@ -182,4 +182,3 @@ pub struct CycleMarks {
     #[serde(default)]
     pub looped: Option<LoopCycle>,
 }
-

@@ -47,4 +47,3 @@ pub fn enclosed_volume(points: &[[f64; 3]], g: &TubeGeometry) -> f64 {
     }
     six_v / 6.0
 }
-

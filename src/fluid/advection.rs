@@ -139,7 +139,11 @@ mod tests {
                         .map(|_| {
                             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
                             // some exact zeros: the forward branch at u_j = 0
-                            if seed >> 60 == 0 { 0.0 } else { (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5 }
+                            if seed >> 60 == 0 {
+                                0.0
+                            } else {
+                                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+                            }
                         })
                         .collect()
                 });
@@ -154,7 +158,11 @@ mod tests {
                                 if exact {
                                     assert_eq!(got.to_bits(), want[c].to_bits(), "h={h} nz={nz} ({i},{j},{k}) c={c}");
                                 } else {
-                                    assert!((got - want[c]).abs() <= 1e-14 * want[c].abs().max(1.0), "h={h}: {got} vs {}", want[c]);
+                                    assert!(
+                                        (got - want[c]).abs() <= 1e-14 * want[c].abs().max(1.0),
+                                        "h={h}: {got} vs {}",
+                                        want[c]
+                                    );
                                 }
                             }
                         }

@@ -580,7 +580,16 @@ struct Division {
 /// layout (j, i): u_hat = (r_hat - d (d.r_hat)/|d|^2) / (rho/dt + mu lambda),
 /// with no projection where |d| = 0.
 #[allow(clippy::too_many_arguments)]
-fn project_plane(s: &Symbols, nx: usize, ny: usize, k: usize, dv: Division, sx: &mut [Complex64], sy: &mut [Complex64], sz: &mut [Complex64]) {
+fn project_plane(
+    s: &Symbols,
+    nx: usize,
+    ny: usize,
+    k: usize,
+    dv: Division,
+    sx: &mut [Complex64],
+    sy: &mut [Complex64],
+    sz: &mut [Complex64],
+) {
     // d_x = g_x w_y w_z, d_y = w_x g_y w_z, d_z = w_x w_y g_z: the (j, k)
     // factors once per row, the x factors from contiguous slices
     let (gx, wx, lx) = (&s.g[0][..nx], &s.w[0][..nx], &s.lambda[0][..nx]);
@@ -608,7 +617,15 @@ fn project_plane(s: &Symbols, nx: usize, ny: usize, k: usize, dv: Division, sx: 
 }
 
 /// y then x transforms of one kz plane: (i, j) in, (j, i) out (`tmp` one plane long).
-fn xy_forward(fy: &Arc<dyn Fft<f64>>, fx: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+fn xy_forward(
+    fy: &Arc<dyn Fft<f64>>,
+    fx: &Arc<dyn Fft<f64>>,
+    plane: &mut [Complex64],
+    tmp: &mut [Complex64],
+    scratch: &mut [Complex64],
+    nx: usize,
+    ny: usize,
+) {
     if ny > 1 {
         fy.process_with_scratch(plane, scratch);
     }
@@ -617,7 +634,14 @@ fn xy_forward(fy: &Arc<dyn Fft<f64>>, fx: &Arc<dyn Fft<f64>>, plane: &mut [Compl
 
 /// The x half of [`xy_forward`]: (i, j) -> (j, i) in cache, then the x lines
 /// out of place back into the plane.
-fn x_forward(fx: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+fn x_forward(
+    fx: &Arc<dyn Fft<f64>>,
+    plane: &mut [Complex64],
+    tmp: &mut [Complex64],
+    scratch: &mut [Complex64],
+    nx: usize,
+    ny: usize,
+) {
     transpose(plane, tmp, nx, ny);
     if nx > 1 {
         fx.process_outofplace_with_scratch(tmp, plane, scratch);
@@ -627,7 +651,14 @@ fn x_forward(fx: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex
 }
 
 /// The x half of [`xy_inverse`]: the x lines out of place, then (j, i) -> (i, j) back.
-fn x_inverse(ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+fn x_inverse(
+    ix: &Arc<dyn Fft<f64>>,
+    plane: &mut [Complex64],
+    tmp: &mut [Complex64],
+    scratch: &mut [Complex64],
+    nx: usize,
+    ny: usize,
+) {
     if nx > 1 {
         ix.process_outofplace_with_scratch(plane, tmp, scratch);
     } else {
@@ -637,7 +668,15 @@ fn x_inverse(ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex
 }
 
 /// The inverse of [`xy_forward`]: x then y inverse transforms, (j, i) in, (i, j) out.
-fn xy_inverse(iy: &Arc<dyn Fft<f64>>, ix: &Arc<dyn Fft<f64>>, plane: &mut [Complex64], tmp: &mut [Complex64], scratch: &mut [Complex64], nx: usize, ny: usize) {
+fn xy_inverse(
+    iy: &Arc<dyn Fft<f64>>,
+    ix: &Arc<dyn Fft<f64>>,
+    plane: &mut [Complex64],
+    tmp: &mut [Complex64],
+    scratch: &mut [Complex64],
+    nx: usize,
+    ny: usize,
+) {
     x_inverse(ix, plane, tmp, scratch, nx, ny);
     if ny > 1 {
         iy.process_with_scratch(plane, scratch);

@@ -115,7 +115,12 @@ impl Limits {
             bound("M1", t.m1, MAX_M1, "points around the tube")?;
             bound("M2", t.m2, MAX_M2, "rings along the tube")?;
             bound("n_stations", t.n_stations, MAX_STATIONS, "flux stations")?;
-            bound("area_subsamples", t.area_subsamples, MAX_AREA_SUBSAMPLES, "its cost grows as its square; 256 resolves a cell to 1e-5")?;
+            bound(
+                "area_subsamples",
+                t.area_subsamples,
+                MAX_AREA_SUBSAMPLES,
+                "its cost grows as its square; 256 resolves a cell to 1e-5",
+            )?;
         }
         if let Some(c) = s.circle_part() {
             bound("circle_N", c.n, MAX_CIRCLE_N, "points on the circle")?;

@@ -632,7 +632,8 @@ impl Scene {
         let Value::Object(map) = v else { return Err(Error::Parse("a scene is a JSON object".into())) };
         // The parts first, for a message that names the key (serde's flatten
         // would only pass on the text).
-        let rest: Map<String, Value> = map.iter().filter(|(k, _)| !CORE_KEYS.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.clone())).collect();
+        let rest: Map<String, Value> =
+            map.iter().filter(|(k, _)| !CORE_KEYS.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.clone())).collect();
         Parts::from_map(rest)?;
         let s: Scene = serde_json::from_value(Value::Object(map.clone())).map_err(|e| {
             for k in CORE_KEYS {
@@ -885,7 +886,10 @@ impl Scene {
                     return Err(Error::invalid(
                         "z_b",
                         z,
-                        format!("{z_s} to {} (the plane must cross the tube to seal round it; null = z_s + L/16)", z_s + t.length),
+                        format!(
+                            "{z_s} to {} (the plane must cross the tube to seal round it; null = z_s + L/16)",
+                            z_s + t.length
+                        ),
                     ));
                 }
             }

@@ -177,7 +177,9 @@ impl Structure {
                 let d = sub(&x[s.a as usize], &x[s.b as usize]);
                 e += match fam.law {
                     SpringLaw::RestLength => 0.5 * fam.stiffness * (norm(&d) / s.length - 1.0).powi(2) * s.w,
-                    SpringLaw::ZeroRest => 0.5 * fam.stiffness * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * s.w / (s.length * s.length),
+                    SpringLaw::ZeroRest => {
+                        0.5 * fam.stiffness * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * s.w / (s.length * s.length)
+                    }
                 };
             }
         }

@@ -151,14 +151,7 @@ pub fn build(s: &Scene, t: &TubePart) -> (Structure, TubeGeometry) {
         })
         .into_iter()
         .collect();
-    let structure = Structure {
-        points: x0.clone(),
-        initial: x0.clone(),
-        weight: vec![w; x0.len()],
-        springs,
-        bending,
-        tethers,
-    };
+    let structure = Structure { points: x0.clone(), initial: x0.clone(), weight: vec![w; x0.len()], springs, bending, tethers };
     (structure, g)
 }
 

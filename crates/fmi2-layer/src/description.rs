@@ -175,18 +175,14 @@ impl ScalarVariable {
         .collect();
         match found.as_slice() {
             [one] => Ok(*one),
-            _ => Err(format!(
-                "variable `{}` must have exactly one of Real, Integer, Boolean, String",
-                self.name
-            )),
+            _ => Err(format!("variable `{}` must have exactly one of Real, Integer, Boolean, String", self.name)),
         }
     }
 }
 
 /// Reads the file; the rules below are checked too.
 pub fn parse(text: &str) -> Result<ModelDescription, String> {
-    let md: ModelDescription =
-        quick_xml::de::from_str(text).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    let md: ModelDescription = quick_xml::de::from_str(text).map_err(|e| format!("modelDescription.xml: {e}"))?;
     md.check()?;
     Ok(md)
 }
@@ -202,12 +198,7 @@ impl ModelDescription {
             errors.push(format!("fmiVersion must be 2.0, not {}", self.fmi_version));
         }
         let vars = &self.model_variables.variables;
-        let units: Vec<&str> = self
-            .unit_definitions
-            .units
-            .iter()
-            .map(|u| u.name.as_str())
-            .collect();
+        let units: Vec<&str> = self.unit_definitions.units.iter().map(|u| u.name.as_str()).collect();
         let mut names = std::collections::HashSet::new();
         let mut refs = std::collections::HashSet::new();
         for v in vars {
@@ -215,25 +206,12 @@ impl ModelDescription {
                 errors.push(format!("variable name `{}` is not unique", v.name));
             }
             if !refs.insert(v.value_reference) {
-                errors.push(format!(
-                    "value reference {} of `{}` is used twice",
-                    v.value_reference, v.name
-                ));
+                errors.push(format!("value reference {} of `{}` is used twice", v.value_reference, v.name));
             }
-            if !v
-                .name
-                .chars()
-                .next()
-                .is_some_and(|c| c.is_ascii_alphabetic())
-                || !v
-                    .name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            if !v.name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+                || !v.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
             {
-                errors.push(format!(
-                    "variable name `{}` must be a letter then letters, digits, _",
-                    v.name
-                ));
+                errors.push(format!("variable name `{}` must be a letter then letters, digits, _", v.name));
             }
             let (ty, attrs) = match v.type_of() {
                 Ok(t) => t,
@@ -255,16 +233,10 @@ impl ModelDescription {
                 }
             };
             if !legal_variability.contains(&var) {
-                errors.push(format!(
-                    "`{}`: causality {c} cannot have variability {var}",
-                    v.name
-                ));
+                errors.push(format!("`{}`: causality {c} cannot have variability {var}", v.name));
             }
             if var == "continuous" && ty != "Real" {
-                errors.push(format!(
-                    "`{}`: only Real variables can be continuous",
-                    v.name
-                ));
+                errors.push(format!("`{}`: only Real variables can be continuous", v.name));
             }
             // FMI 2.0 table of section 2.2.7: allowed `initial` per causality/variability.
             let initial = v.initial.as_deref();
@@ -278,23 +250,16 @@ impl ModelDescription {
             };
             if let Some(i) = initial {
                 if !allowed_initial.contains(&i) {
-                    errors.push(format!(
-                        "`{}`: initial={i} is not allowed for {c}/{var}",
-                        v.name
-                    ));
+                    errors.push(format!("`{}`: initial={i} is not allowed for {c}/{var}", v.name));
                 }
             }
-            let needs_start = matches!(c, "input" | "parameter")
-                || matches!(initial, Some("exact") | Some("approx"));
+            let needs_start = matches!(c, "input" | "parameter") || matches!(initial, Some("exact") | Some("approx"));
             let forbids_start = matches!(initial, Some("calculated")) || c == "independent";
             if needs_start && attrs.start.is_none() {
                 errors.push(format!("`{}` ({c}) needs a start value", v.name));
             }
             if forbids_start && attrs.start.is_some() {
-                errors.push(format!(
-                    "`{}` (initial=calculated) must not have a start value",
-                    v.name
-                ));
+                errors.push(format!("`{}` (initial=calculated) must not have a start value", v.name));
             }
             if let Some(u) = &attrs.unit {
                 if !units.contains(&u.as_str()) {
@@ -302,10 +267,7 @@ impl ModelDescription {
                 }
             }
             // An unreadable number reads as NaN and is reported as not finite.
-            let num = |s: &Option<String>| {
-                s.as_ref()
-                    .map(|s| s.trim().parse::<f64>().unwrap_or(f64::NAN))
-            };
+            let num = |s: &Option<String>| s.as_ref().map(|s| s.trim().parse::<f64>().unwrap_or(f64::NAN));
             if ty == "Real" || ty == "Integer" {
                 let (start, min, max) = (num(&attrs.start), num(&attrs.min), num(&attrs.max));
                 for (what, x) in [("start", start), ("min", min), ("max", max)] {
@@ -313,8 +275,7 @@ impl ModelDescription {
                         if !x.is_finite() {
                             errors.push(format!("`{}`: {what} must be a finite number", v.name));
                         } else if ty == "Integer" && x.fract() != 0.0 {
-                            errors
-                                .push(format!("`{}`: {what} of an Integer must be whole", v.name));
+                            errors.push(format!("`{}`: {what} of an Integer must be whole", v.name));
                         }
                     }
                 }
@@ -335,56 +296,32 @@ impl ModelDescription {
                 if ty == "Boolean" {
                     if let Some(s) = &attrs.start {
                         if s != "true" && s != "false" {
-                            errors
-                                .push(format!("`{}`: Boolean start must be true or false", v.name));
+                            errors.push(format!("`{}`: Boolean start must be true or false", v.name));
                         }
                     }
                 }
             }
         }
-        let outputs: Vec<usize> = (1..=vars.len())
-            .filter(|&i| vars[i - 1].causality == "output")
-            .collect();
-        let listed: Vec<usize> = self
-            .model_structure
-            .outputs
-            .unknowns
-            .iter()
-            .map(|u| u.index)
-            .collect();
+        let outputs: Vec<usize> = (1..=vars.len()).filter(|&i| vars[i - 1].causality == "output").collect();
+        let listed: Vec<usize> = self.model_structure.outputs.unknowns.iter().map(|u| u.index).collect();
         if listed != outputs {
-            errors.push(format!(
-                "ModelStructure/Outputs must list the outputs {outputs:?} in order, not {listed:?}"
-            ));
+            errors.push(format!("ModelStructure/Outputs must list the outputs {outputs:?} in order, not {listed:?}"));
         }
         let initial_unknowns: Vec<usize> = (1..=vars.len())
             .filter(|&i| {
                 let v = &vars[i - 1];
                 v.causality == "calculatedParameter"
-                    || (v.causality == "output"
-                        && matches!(v.initial.as_deref(), Some("calculated") | Some("approx")))
+                    || (v.causality == "output" && matches!(v.initial.as_deref(), Some("calculated") | Some("approx")))
             })
             .collect();
-        let listed: Vec<usize> = self
-            .model_structure
-            .initial_unknowns
-            .unknowns
-            .iter()
-            .map(|u| u.index)
-            .collect();
+        let listed: Vec<usize> = self.model_structure.initial_unknowns.unknowns.iter().map(|u| u.index).collect();
         if listed != initial_unknowns {
-            errors.push(format!(
-                "ModelStructure/InitialUnknowns must list {initial_unknowns:?} in order, not {listed:?}"
-            ));
+            errors.push(format!("ModelStructure/InitialUnknowns must list {initial_unknowns:?} in order, not {listed:?}"));
         }
         if errors.is_empty() {
             Ok(())
         } else {
-            Err(format!(
-                "modelDescription.xml breaks {} rule(s):\n  {}",
-                errors.len(),
-                errors.join("\n  ")
-            ))
+            Err(format!("modelDescription.xml breaks {} rule(s):\n  {}", errors.len(), errors.join("\n  ")))
         }
     }
 }

@@ -55,17 +55,7 @@ macro_rules! export_fmi2 {
                 visible: fmi2Boolean,
                 loggingOn: fmi2Boolean,
             ) -> fmi2Component {
-                unsafe {
-                    i::instantiate::<M>(
-                        instanceName,
-                        fmuType,
-                        fmuGUID,
-                        fmuResourceLocation,
-                        functions,
-                        visible,
-                        loggingOn,
-                    )
-                }
+                unsafe { i::instantiate::<M>(instanceName, fmuType, fmuGUID, fmuResourceLocation, functions, visible, loggingOn) }
             }
 
             #[no_mangle]
@@ -82,16 +72,7 @@ macro_rules! export_fmi2 {
                 stopTimeDefined: fmi2Boolean,
                 stopTime: fmi2Real,
             ) -> fmi2Status {
-                unsafe {
-                    i::setup_experiment::<M>(
-                        c,
-                        toleranceDefined,
-                        tolerance,
-                        startTime,
-                        stopTimeDefined,
-                        stopTime,
-                    )
-                }
+                unsafe { i::setup_experiment::<M>(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime) }
             }
 
             #[no_mangle]
@@ -197,26 +178,17 @@ macro_rules! export_fmi2 {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: fmi2Component,
-                FMUstate: *mut fmi2FMUstate,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
                 unsafe { i::get_fmu_state::<M>(c, FMUstate) }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: fmi2Component,
-                FMUstate: fmi2FMUstate,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
                 unsafe { i::set_fmu_state::<M>(c, FMUstate) }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: fmi2Component,
-                FMUstate: *mut fmi2FMUstate,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
                 unsafe { i::free_fmu_state::<M>(c, FMUstate) }
             }
 
@@ -291,14 +263,7 @@ macro_rules! export_fmi2 {
                 communicationStepSize: fmi2Real,
                 noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
             ) -> fmi2Status {
-                unsafe {
-                    i::do_step::<M>(
-                        c,
-                        currentCommunicationPoint,
-                        communicationStepSize,
-                        noSetFMUStatePriorToCurrentPoint,
-                    )
-                }
+                unsafe { i::do_step::<M>(c, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint) }
             }
 
             #[no_mangle]
@@ -307,20 +272,12 @@ macro_rules! export_fmi2 {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: fmi2Component,
-                s: fmi2StatusKind,
-                value: *mut fmi2Status,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
                 unsafe { i::get_status::<M>(c, s, value) }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: fmi2Component,
-                s: fmi2StatusKind,
-                value: *mut fmi2Real,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
                 unsafe { i::get_real_status::<M>(c, s, value) }
             }
 
@@ -359,10 +316,7 @@ macro_rules! export_fmi2 {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2NewDiscreteStates(
-                c: fmi2Component,
-                _fmi2eventInfo: *mut fmi2EventInfo,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, _fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
                 unsafe { i::model_exchange_only::<M>(c, "fmi2NewDiscreteStates") }
             }
 
@@ -387,20 +341,12 @@ macro_rules! export_fmi2 {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetContinuousStates(
-                c: fmi2Component,
-                _x: *const fmi2Real,
-                _nx: usize,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, _x: *const fmi2Real, _nx: usize) -> fmi2Status {
                 unsafe { i::model_exchange_only::<M>(c, "fmi2SetContinuousStates") }
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDerivatives(
-                c: fmi2Component,
-                _derivatives: *mut fmi2Real,
-                _nx: usize,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, _derivatives: *mut fmi2Real, _nx: usize) -> fmi2Status {
                 unsafe { i::model_exchange_only::<M>(c, "fmi2GetDerivatives") }
             }
 
@@ -414,11 +360,7 @@ macro_rules! export_fmi2 {
             }
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetContinuousStates(
-                c: fmi2Component,
-                _x: *mut fmi2Real,
-                _nx: usize,
-            ) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
                 unsafe { i::model_exchange_only::<M>(c, "fmi2GetContinuousStates") }
             }
 
@@ -475,8 +417,7 @@ macro_rules! export_fmi2 {
             const _: fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
             const _: fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
             const _: fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
-            const _: fmi2GetNominalsOfContinuousStatesTYPE =
-                Some(fmi2GetNominalsOfContinuousStates);
+            const _: fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
         }
     };
 }

@@ -82,48 +82,35 @@ impl Mode {
 }
 
 fn mask_names(mask: u32) -> String {
-    let mut names: Vec<&str> = [
-        Mode::Instantiated,
-        Mode::InitializationMode,
-        Mode::StepComplete,
-        Mode::StepFailed,
-        Mode::Terminated,
-        Mode::Error,
-    ]
-    .into_iter()
-    .filter(|m| mask & m.bit() != 0)
-    .map(|m| m.name())
-    .collect();
+    let mut names: Vec<&str> =
+        [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::StepFailed, Mode::Terminated, Mode::Error]
+            .into_iter()
+            .filter(|m| mask & m.bit() != 0)
+            .map(|m| m.name())
+            .collect();
     if mask & STEP_IN_PROGRESS != 0 {
-        names.push(
-            "stepInProgress, which this FMU never enters: fmi2DoStep never returns fmi2Pending",
-        );
+        names.push("stepInProgress, which this FMU never enters: fmi2DoStep never returns fmi2Pending");
     }
     names.join(", ")
 }
 
 // Allowed states, as in FMI 2.0's table for co-simulation (and Reference FMUs).
-pub const MASK_SET_DEBUG_LOGGING: u32 =
-    INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+pub const MASK_SET_DEBUG_LOGGING: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 pub const MASK_SETUP_EXPERIMENT: u32 = INSTANTIATED;
 pub const MASK_ENTER_INITIALIZATION_MODE: u32 = INSTANTIATED;
 pub const MASK_EXIT_INITIALIZATION_MODE: u32 = INITIALIZATION_MODE;
 pub const MASK_TERMINATE: u32 = STEP_COMPLETE | STEP_FAILED;
-pub const MASK_RESET: u32 =
-    INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+pub const MASK_RESET: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 pub const MASK_GET: u32 = INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 pub const MASK_SET: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
-pub const MASK_FMU_STATE: u32 =
-    INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
-pub const MASK_DIRECTIONAL_DERIVATIVE: u32 =
-    INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+pub const MASK_FMU_STATE: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+pub const MASK_DIRECTIONAL_DERIVATIVE: u32 = INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 pub const MASK_SET_REAL_INPUT_DERIVATIVES: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
 pub const MASK_GET_REAL_OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 pub const MASK_DO_STEP: u32 = STEP_COMPLETE;
 pub const MASK_CANCEL_STEP: u32 = STEP_IN_PROGRESS;
 pub const MASK_GET_STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
-pub const MASK_ANY: u32 =
-    INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+pub const MASK_ANY: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 
 pub struct Instance<M: FmiModel> {
     mode: Mode,
@@ -182,15 +169,11 @@ impl<S> FmuState<S> {
     /// Reads the header and checks the length and the checksum.
     fn header<M: FmiModel>(b: &[u8]) -> Result<Header<'_>, String> {
         let bad = |what: &str| format!("not a serialized state of this FMU ({what})");
-        let rest = b
-            .strip_prefix(STATE_MAGIC.as_slice())
-            .ok_or_else(|| bad("no header"))?;
+        let rest = b.strip_prefix(STATE_MAGIC.as_slice()).ok_or_else(|| bad("no header"))?;
         let short = || bad(&format!("too short: {} bytes", b.len()));
         let format = u32::from_le_bytes(rest.get(..4).ok_or_else(short)?.try_into().unwrap());
         if format != STATE_FORMAT {
-            return Err(format!(
-                "serialized state format {format}; this FMU reads format {STATE_FORMAT}"
-            ));
+            return Err(format!("serialized state format {format}; this FMU reads format {STATE_FORMAT}"));
         }
         let n = *rest.get(4).ok_or_else(short)? as usize;
         let guid = rest.get(5..5 + n).ok_or_else(short)?;
@@ -218,27 +201,17 @@ impl<S> FmuState<S> {
         if super::checksum::fnv1a64(&[&b[..covered], payload]) != sum {
             return Err("the serialized state is damaged: its checksum does not match".into());
         }
-        Ok(Header {
-            mode_byte,
-            last_successful_time,
-            payload,
-        })
+        Ok(Header { mode_byte, last_successful_time, payload })
     }
 
     fn from_bytes<M: FmiModel<Snapshot = S>>(b: &[u8]) -> Result<FmuState<S>, String> {
         let h = Self::header::<M>(b)?;
         let mode = match Mode::from_byte(h.mode_byte) {
-            Some(Mode::Fatal) => return Err(
-                "the serialized state is of an instance in the fatal state: it cannot be restored"
-                    .into(),
-            ),
-            Some(m) => m,
-            None => {
-                return Err(format!(
-                    "the serialized state's state machine state {} is none of FMI 2.0's",
-                    h.mode_byte
-                ))
+            Some(Mode::Fatal) => {
+                return Err("the serialized state is of an instance in the fatal state: it cannot be restored".into())
             }
+            Some(m) => m,
+            None => return Err(format!("the serialized state's state machine state {} is none of FMI 2.0's", h.mode_byte)),
         };
         if !h.last_successful_time.is_finite() {
             return Err(format!(
@@ -247,12 +220,7 @@ impl<S> FmuState<S> {
             ));
         }
         let model = M::snapshot_from_bytes(h.payload)?;
-        Ok(FmuState {
-            mode,
-            last_successful_time: h.last_successful_time,
-            model,
-            bytes: Some(b.to_vec()),
-        })
+        Ok(FmuState { mode, last_successful_time: h.last_successful_time, model, bytes: Some(b.to_vec()) })
     }
 }
 
@@ -296,8 +264,7 @@ unsafe fn entry<M: FmiModel>(
                 Status::Fatal,
                 &format!("{fname}: this instance had a fatal error before; only fmi2FreeInstance may be called"),
             );
-            inst.logger
-                .call(|| format!("{fname} -> fmi2Fatal (refused in state fatal)"));
+            inst.logger.call(|| format!("{fname} -> fmi2Fatal (refused in state fatal)"));
             return Status::Fatal;
         }
         if inst.mode.bit() & mask == 0 {
@@ -307,12 +274,7 @@ unsafe fn entry<M: FmiModel>(
                 mask_names(mask)
             ));
             // logCalls lists every call, the refused ones too
-            inst.logger.call(|| {
-                format!(
-                    "{fname} -> fmi2Error (refused in state {})",
-                    inst.mode.name()
-                )
-            });
+            inst.logger.call(|| format!("{fname} -> fmi2Error (refused in state {})", inst.mode.name()));
             return Status::Error;
         }
         let status = body(inst);
@@ -399,29 +361,19 @@ pub unsafe fn instantiate<M: FmiModel>(
         let shown = match &name {
             Ok(n) if !n.is_empty() => n.to_string(),
             Err(_) if !instance_name.is_null() => {
-                String::from_utf8_lossy(unsafe { CStr::from_ptr(instance_name) }.to_bytes())
-                    .into_owned()
+                String::from_utf8_lossy(unsafe { CStr::from_ptr(instance_name) }.to_bytes()).into_owned()
             }
             _ => M::MODEL_IDENTIFIER.to_string(),
         };
-        let logger = Logger::new(
-            f.logger,
-            f.componentEnvironment,
-            &shown,
-            M::LOG_CATEGORIES,
-            logging_on != 0,
-        );
+        let logger = Logger::new(f.logger, f.componentEnvironment, &shown, M::LOG_CATEGORIES, logging_on != 0);
         let name = match name {
             Ok("") => {
-                logger
-                    .error("fmi2Instantiate: instanceName is empty: it must be a non-empty string");
+                logger.error("fmi2Instantiate: instanceName is empty: it must be a non-empty string");
                 return std::ptr::null_mut();
             }
             Ok(n) => n,
             Err(why) => {
-                logger.error(&format!(
-                    "fmi2Instantiate: instanceName is {why}: it must be a non-empty UTF-8 string"
-                ));
+                logger.error(&format!("fmi2Instantiate: instanceName is {why}: it must be a non-empty UTF-8 string"));
                 return std::ptr::null_mut();
             }
         };
@@ -435,10 +387,7 @@ pub unsafe fn instantiate<M: FmiModel>(
         let given = match unsafe { c_text(guid) } {
             Ok(g) => g,
             Err(why) => {
-                logger.error(&format!(
-                    "fmi2Instantiate: fmuGUID is {why}; this binary's guid is {}",
-                    M::GUID
-                ));
+                logger.error(&format!("fmi2Instantiate: fmuGUID is {why}; this binary's guid is {}", M::GUID));
                 return std::ptr::null_mut();
             }
         };
@@ -517,8 +466,7 @@ pub unsafe fn set_debug_logging<M: FmiModel>(
     unsafe {
         entry::<M>(c, "fmi2SetDebugLogging", MASK_SET_DEBUG_LOGGING, |inst| {
             if n > 0 && categories.is_null() {
-                inst.logger
-                    .error("fmi2SetDebugLogging: categories is NULL but nCategories > 0");
+                inst.logger.error("fmi2SetDebugLogging: categories is NULL but nCategories > 0");
                 return Status::Error;
             }
             let mut names = Vec::with_capacity(n);
@@ -526,9 +474,7 @@ pub unsafe fn set_debug_logging<M: FmiModel>(
                 match c_str(*categories.add(i)) {
                     Some(s) => names.push(s.to_string()),
                     None => {
-                        inst.logger.error(&format!(
-                            "fmi2SetDebugLogging: category {i} is NULL or not UTF-8"
-                        ));
+                        inst.logger.error(&format!("fmi2SetDebugLogging: category {i} is NULL or not UTF-8"));
                         return Status::Error;
                     }
                 }
@@ -560,17 +506,10 @@ pub unsafe fn setup_experiment<M: FmiModel>(
     unsafe {
         entry::<M>(c, "fmi2SetupExperiment", MASK_SETUP_EXPERIMENT, |inst| {
             if !start_time.is_finite() {
-                inst.logger.error(&format!(
-                    "fmi2SetupExperiment: startTime {} must be a finite number",
-                    num(start_time)
-                ));
+                inst.logger.error(&format!("fmi2SetupExperiment: startTime {} must be a finite number", num(start_time)));
                 return Status::Error;
             }
-            let stop = if stop_time_defined != 0 {
-                Some(stop_time)
-            } else {
-                None
-            };
+            let stop = if stop_time_defined != 0 { Some(stop_time) } else { None };
             if let Some(s) = stop {
                 if !(s.is_finite() && s >= start_time) {
                     inst.logger.error(&format!(
@@ -596,15 +535,10 @@ pub unsafe fn setup_experiment<M: FmiModel>(
 /// As [`entry`].
 pub unsafe fn enter_initialization_mode<M: FmiModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        entry::<M>(
-            c,
-            "fmi2EnterInitializationMode",
-            MASK_ENTER_INITIALIZATION_MODE,
-            |inst| {
-                inst.mode = Mode::InitializationMode;
-                Status::Ok
-            },
-        )
+        entry::<M>(c, "fmi2EnterInitializationMode", MASK_ENTER_INITIALIZATION_MODE, |inst| {
+            inst.mode = Mode::InitializationMode;
+            Status::Ok
+        })
     }
 }
 
@@ -612,22 +546,17 @@ pub unsafe fn enter_initialization_mode<M: FmiModel>(c: fmi2Component) -> fmi2St
 /// As [`entry`].
 pub unsafe fn exit_initialization_mode<M: FmiModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        entry::<M>(
-            c,
-            "fmi2ExitInitializationMode",
-            MASK_EXIT_INITIALIZATION_MODE,
-            |inst| {
-                match inst.model.exit_initialization(&inst.logger) {
-                    Ok(()) => {
-                        inst.mode = Mode::StepComplete;
-                        inst.last_successful_time = inst.model.time();
-                        Status::Ok
-                    }
-                    // The instance stays in initialization mode: fix the parameter, try again.
-                    Err(e) => report(&inst.logger, "fmi2ExitInitializationMode", e),
+        entry::<M>(c, "fmi2ExitInitializationMode", MASK_EXIT_INITIALIZATION_MODE, |inst| {
+            match inst.model.exit_initialization(&inst.logger) {
+                Ok(()) => {
+                    inst.mode = Mode::StepComplete;
+                    inst.last_successful_time = inst.model.time();
+                    Status::Ok
                 }
-            },
-        )
+                // The instance stays in initialization mode: fix the parameter, try again.
+                Err(e) => report(&inst.logger, "fmi2ExitInitializationMode", e),
+            }
+        })
     }
 }
 
@@ -727,11 +656,7 @@ impl CType for Boolean {
     }
     fn write(v: Value, _: &mut Vec<CString>) -> Option<fmi2Boolean> {
         if let Value::Boolean(b) = v {
-            Some(if b {
-                fmi2True as fmi2Boolean
-            } else {
-                fmi2False as fmi2Boolean
-            })
+            Some(if b { fmi2True as fmi2Boolean } else { fmi2False as fmi2Boolean })
         } else {
             None
         }
@@ -757,9 +682,7 @@ impl CType for Text {
 }
 
 fn find<M: FmiModel>(ty: VarType, vr: fmi2ValueReference) -> Option<usize> {
-    M::variables()
-        .iter()
-        .position(|v| v.ty == ty && v.value_reference == vr)
+    M::variables().iter().position(|v| v.ty == ty && v.value_reference == vr)
 }
 
 /// fmi2GetReal/Integer/Boolean/String: every reference looked up, every value
@@ -778,37 +701,26 @@ pub unsafe fn get<M: FmiModel, T: CType>(
     unsafe {
         entry::<M>(c, fname, MASK_GET, |inst| {
             if nvr > 0 && (vr.is_null() || value.is_null()) {
-                inst.logger.error(&format!(
-                    "{fname}: argument vr or value is NULL (nvr = {nvr})"
-                ));
+                inst.logger.error(&format!("{fname}: argument vr or value is NULL (nvr = {nvr})"));
                 return Status::Error;
             }
-            let vrs = if nvr == 0 {
-                &[][..]
-            } else {
-                std::slice::from_raw_parts(vr, nvr)
-            };
+            let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
             let mut out = Vec::with_capacity(nvr);
             let mut keep = Vec::new();
             for &r in vrs {
                 let Some(index) = find::<M>(T::TYPE, r) else {
-                    inst.logger.error(&format!(
-                        "{fname}: unknown value reference {r}: no {} variable has it",
-                        T::TYPE.name()
-                    ));
+                    inst.logger.error(&format!("{fname}: unknown value reference {r}: no {} variable has it", T::TYPE.name()));
                     return Status::Error;
                 };
                 match inst.model.get(index, &inst.logger) {
-                    Ok(v) => {
-                        match T::write(v, &mut keep) {
-                            Some(x) => out.push(x),
-                            None => {
-                                let name = M::variables()[index].name;
-                                inst.logger.error(&format!("{fname}: internal error: `{name}` gave a value of another type"));
-                                return Status::Error;
-                            }
+                    Ok(v) => match T::write(v, &mut keep) {
+                        Some(x) => out.push(x),
+                        None => {
+                            let name = M::variables()[index].name;
+                            inst.logger.error(&format!("{fname}: internal error: `{name}` gave a value of another type"));
+                            return Status::Error;
                         }
-                    }
+                    },
                     Err(e) => return report(&inst.logger, fname, e),
                 }
             }
@@ -842,9 +754,7 @@ pub unsafe fn set<M: FmiModel, T: CType>(
     unsafe {
         entry::<M>(c, fname, MASK_SET, |inst| {
             if nvr > 0 && (vr.is_null() || value.is_null()) {
-                inst.logger.error(&format!(
-                    "{fname}: argument vr or value is NULL (nvr = {nvr})"
-                ));
+                inst.logger.error(&format!("{fname}: argument vr or value is NULL (nvr = {nvr})"));
                 return Status::Error;
             }
             if nvr == 0 {
@@ -856,10 +766,7 @@ pub unsafe fn set<M: FmiModel, T: CType>(
                 match T::read(x) {
                     Ok(v) => values.push(v),
                     Err(why) => {
-                        inst.logger.error(&format!(
-                            "{fname}: value {i} (value reference {}) is {why}; nothing applied",
-                            vrs[i]
-                        ));
+                        inst.logger.error(&format!("{fname}: value {i} (value reference {}) is {why}; nothing applied", vrs[i]));
                         return Status::Error;
                     }
                 }
@@ -881,10 +788,7 @@ fn set_values<M: FmiModel>(
     let mut items = Vec::with_capacity(vrs.len());
     for (&vr, value) in vrs.iter().zip(values) {
         let Some(index) = find::<M>(ty, vr) else {
-            inst.logger.error(&format!(
-                "{fname}: unknown value reference {vr}: no {} variable has it",
-                ty.name()
-            ));
+            inst.logger.error(&format!("{fname}: unknown value reference {vr}: no {} variable has it", ty.name()));
             return Status::Error;
         };
         let var = &M::variables()[index];
@@ -897,16 +801,10 @@ fn set_values<M: FmiModel>(
             Causality::Independent => "the independent variable",
         };
         if !var.is_settable() {
-            inst.logger.error(&format!(
-                "{fname}: `{}` is {kind}: it cannot be set (value {value} not applied)",
-                var.name
-            ));
+            inst.logger.error(&format!("{fname}: `{}` is {kind}: it cannot be set (value {value} not applied)", var.name));
             return Status::Error;
         }
-        if phase == Phase::Running
-            && var.causality != Causality::Input
-            && var.variability != Variability::Tunable
-        {
+        if phase == Phase::Running && var.causality != Causality::Input && var.variability != Variability::Tunable {
             inst.logger.error(&format!(
                 "{fname}: `{}` is a fixed parameter: it can be set only before fmi2ExitInitializationMode (call fmi2Reset to change it); value {value} not applied",
                 var.name
@@ -920,13 +818,8 @@ fn set_values<M: FmiModel>(
         };
         if let Some(x) = number {
             if let Err(m) = var.check_number(x) {
-                let status = if var.causality == Causality::Input {
-                    Status::Discard
-                } else {
-                    Status::Error
-                };
-                inst.logger
-                    .status(status, &format!("{fname}: {m}; not applied"));
+                let status = if var.causality == Causality::Input { Status::Discard } else { Status::Error };
+                inst.logger.status(status, &format!("{fname}: {m}; not applied"));
                 return status;
             }
         }
@@ -944,9 +837,7 @@ fn set_values<M: FmiModel>(
 fn check_capability<M: FmiModel>(inst: &Instance<M>, fname: &str, serialize: bool) -> bool {
     let caps = M::CAPABILITIES;
     if !caps.can_get_and_set_fmu_state || (serialize && !caps.can_serialize_fmu_state) {
-        inst.logger.error(&format!(
-            "{fname}: not supported by this FMU (see its capability flags)"
-        ));
+        inst.logger.error(&format!("{fname}: not supported by this FMU (see its capability flags)"));
         return false;
     }
     true
@@ -962,20 +853,14 @@ pub unsafe fn get_fmu_state<M: FmiModel>(c: fmi2Component, state: *mut fmi2FMUst
                 return Status::Error;
             }
             if state.is_null() {
-                inst.logger
-                    .error(&format!("{F}: argument FMUstate is NULL"));
+                inst.logger.error(&format!("{F}: argument FMUstate is NULL"));
                 return Status::Error;
             }
             let snapshot = match inst.model.save(&inst.logger) {
                 Ok(s) => s,
                 Err(e) => return report(&inst.logger, F, e),
             };
-            let new = FmuState {
-                mode: inst.mode,
-                last_successful_time: inst.last_successful_time,
-                model: snapshot,
-                bytes: None,
-            };
+            let new = FmuState { mode: inst.mode, last_successful_time: inst.last_successful_time, model: snapshot, bytes: None };
             if (*state).is_null() {
                 *state = Box::into_raw(Box::new(new)) as fmi2FMUstate;
             } else {
@@ -997,26 +882,19 @@ pub unsafe fn set_fmu_state<M: FmiModel>(c: fmi2Component, state: fmi2FMUstate) 
                 return Status::Error;
             }
             if state.is_null() {
-                inst.logger
-                    .error(&format!("{F}: argument FMUstate is NULL"));
+                inst.logger.error(&format!("{F}: argument FMUstate is NULL"));
                 return Status::Error;
             }
             let s = &*(state as *const FmuState<M::Snapshot>);
             if s.mode == Mode::Fatal {
-                inst.logger.error(&format!(
-                    "{F}: the state is of an instance in the fatal state: it cannot be restored"
-                ));
+                inst.logger.error(&format!("{F}: the state is of an instance in the fatal state: it cannot be restored"));
                 return Status::Error;
             }
             match inst.model.restore(&s.model, phase_of(s.mode), &inst.logger) {
                 Ok(()) => {
                     inst.mode = s.mode;
                     inst.last_successful_time = s.last_successful_time;
-                    inst.logger.event(&format!(
-                        "{F}: back at t = {} s, state {}",
-                        inst.model.time(),
-                        s.mode.name()
-                    ));
+                    inst.logger.event(&format!("{F}: back at t = {} s, state {}", inst.model.time(), s.mode.name()));
                     Status::Ok
                 }
                 Err(e) => report(&inst.logger, F, e),
@@ -1027,10 +905,7 @@ pub unsafe fn set_fmu_state<M: FmiModel>(c: fmi2Component, state: fmi2FMUstate) 
 
 /// # Safety
 /// As [`entry`]; `state` points to a state pointer of this FMU (or null).
-pub unsafe fn free_fmu_state<M: FmiModel>(
-    c: fmi2Component,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: FmiModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     unsafe {
         entry::<M>(c, F, MASK_FMU_STATE, |_inst| {
@@ -1045,11 +920,7 @@ pub unsafe fn free_fmu_state<M: FmiModel>(
 
 /// # Safety
 /// As [`entry`]; `state` is a state of this FMU, `size` a valid pointer.
-pub unsafe fn serialized_fmu_state_size<M: FmiModel>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: FmiModel>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     unsafe {
         entry::<M>(c, F, MASK_FMU_STATE, |inst| {
@@ -1057,8 +928,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmiModel>(
                 return Status::Error;
             }
             if state.is_null() || size.is_null() {
-                inst.logger
-                    .error(&format!("{F}: argument FMUstate or size is NULL"));
+                inst.logger.error(&format!("{F}: argument FMUstate or size is NULL"));
                 return Status::Error;
             }
             let s = &mut *(state as *mut FmuState<M::Snapshot>);
@@ -1083,9 +953,7 @@ pub unsafe fn serialize_fmu_state<M: FmiModel>(
                 return Status::Error;
             }
             if state.is_null() || buffer.is_null() {
-                inst.logger.error(&format!(
-                    "{F}: argument FMUstate or serializedState is NULL"
-                ));
+                inst.logger.error(&format!("{F}: argument FMUstate or serializedState is NULL"));
                 return Status::Error;
             }
             let s = &mut *(state as *mut FmuState<M::Snapshot>);
@@ -1118,29 +986,19 @@ pub unsafe fn deserialize_fmu_state<M: FmiModel>(
                 return Status::Error;
             }
             if buffer.is_null() || state.is_null() {
-                inst.logger.error(&format!(
-                    "{F}: argument serializedState or FMUstate is NULL"
-                ));
+                inst.logger.error(&format!("{F}: argument serializedState or FMUstate is NULL"));
                 return Status::Error;
             }
             let bytes = std::slice::from_raw_parts(buffer as *const u8, size);
             let new = match FmuState::<M::Snapshot>::from_bytes::<M>(bytes) {
                 Ok(s) => s,
                 Err(m) => {
-                    inst.logger
-                        .error(&format!("{F}: {m}; the state is refused"));
+                    inst.logger.error(&format!("{F}: {m}; the state is refused"));
                     return Status::Error;
                 }
             };
             if let Err(e) = inst.model.check_snapshot(&new.model, phase_of(new.mode)) {
-                return report(
-                    &inst.logger,
-                    F,
-                    ModelError {
-                        message: format!("{}; the state is refused", e.message),
-                        ..e
-                    },
-                );
+                return report(&inst.logger, F, ModelError { message: format!("{}; the state is refused", e.message), ..e });
             }
             if (*state).is_null() {
                 *state = Box::into_raw(Box::new(new)) as fmi2FMUstate;
@@ -1161,9 +1019,8 @@ pub unsafe fn get_directional_derivative<M: FmiModel>(c: fmi2Component) -> fmi2S
     const F: &str = "fmi2GetDirectionalDerivative";
     unsafe {
         entry::<M>(c, F, MASK_DIRECTIONAL_DERIVATIVE, |inst| {
-            inst.logger.error(&format!(
-                "{F}: not supported: providesDirectionalDerivative=\"false\" (the flow has no cheap Jacobian)"
-            ));
+            inst.logger
+                .error(&format!("{F}: not supported: providesDirectionalDerivative=\"false\" (the flow has no cheap Jacobian)"));
             Status::Error
         })
     }
@@ -1189,9 +1046,7 @@ pub unsafe fn get_real_output_derivatives<M: FmiModel>(c: fmi2Component) -> fmi2
     const F: &str = "fmi2GetRealOutputDerivatives";
     unsafe {
         entry::<M>(c, F, MASK_GET_REAL_OUTPUT_DERIVATIVES, |inst| {
-            inst.logger.error(&format!(
-                "{F}: not supported: maxOutputDerivativeOrder=\"0\""
-            ));
+            inst.logger.error(&format!("{F}: not supported: maxOutputDerivativeOrder=\"0\""));
             Status::Error
         })
     }
@@ -1206,20 +1061,12 @@ pub unsafe fn get_real_output_derivatives<M: FmiModel>(c: fmi2Component) -> fmi2
 ///
 /// # Safety
 /// As [`entry`].
-pub unsafe fn do_step<M: FmiModel>(
-    c: fmi2Component,
-    t: fmi2Real,
-    h: fmi2Real,
-    _no_set_prior: fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn do_step<M: FmiModel>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
     const F: &str = "fmi2DoStep";
     unsafe {
         entry::<M>(c, F, MASK_DO_STEP, |inst| {
             if !(h.is_finite() && h > 0.0) {
-                inst.logger.error(&format!(
-                    "{F}: communicationStepSize {} must be a finite number > 0",
-                    num(h)
-                ));
+                inst.logger.error(&format!("{F}: communicationStepSize {} must be a finite number > 0", num(h)));
                 return Status::Error;
             }
             let now = inst.model.time();
@@ -1230,13 +1077,7 @@ pub unsafe fn do_step<M: FmiModel>(
                 ));
                 return Status::Error;
             }
-            inst.logger.call(|| {
-                format!(
-                    "{F}(currentCommunicationPoint={}, communicationStepSize={})",
-                    num(t),
-                    num(h)
-                )
-            });
+            inst.logger.call(|| format!("{F}(currentCommunicationPoint={}, communicationStepSize={})", num(t), num(h)));
             match inst.model.do_step(t, h, &inst.logger) {
                 Ok(()) => {
                     inst.last_successful_time = inst.model.time();
@@ -1286,36 +1127,21 @@ fn no_status<M: FmiModel>(inst: &Instance<M>, fname: &str, kind: fmi2StatusKind)
         fmi2StatusKind_fmi2Terminated => "ask fmi2GetBooleanStatus for it",
         _ => "no such status kind",
     };
-    inst.logger.status(
-        Status::Discard,
-        &format!("{fname}({}): {why}", status_kind_name(kind)),
-    );
+    inst.logger.status(Status::Discard, &format!("{fname}({}): {why}", status_kind_name(kind)));
     Status::Discard
 }
 
 /// # Safety
 /// As [`entry`]; `value` is a valid pointer.
-pub unsafe fn get_status<M: FmiModel>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    _value: *mut fmi2Status,
-) -> fmi2Status {
-    unsafe {
-        entry::<M>(c, "fmi2GetStatus", MASK_GET_STATUS, |inst| {
-            no_status(inst, "fmi2GetStatus", kind)
-        })
-    }
+pub unsafe fn get_status<M: FmiModel>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
+    unsafe { entry::<M>(c, "fmi2GetStatus", MASK_GET_STATUS, |inst| no_status(inst, "fmi2GetStatus", kind)) }
 }
 
 /// fmi2LastSuccessfulTime: where the FMU stands (after fmi2Discard, the failed step's start).
 ///
 /// # Safety
 /// As [`entry`]; `value` is a valid pointer.
-pub unsafe fn get_real_status<M: FmiModel>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+pub unsafe fn get_real_status<M: FmiModel>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     const F: &str = "fmi2GetRealStatus";
     unsafe {
         entry::<M>(c, F, MASK_GET_STATUS, |inst| {
@@ -1334,27 +1160,15 @@ pub unsafe fn get_real_status<M: FmiModel>(
 
 /// # Safety
 /// As [`entry`].
-pub unsafe fn get_integer_status<M: FmiModel>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    _value: *mut fmi2Integer,
-) -> fmi2Status {
-    unsafe {
-        entry::<M>(c, "fmi2GetIntegerStatus", MASK_GET_STATUS, |inst| {
-            no_status(inst, "fmi2GetIntegerStatus", kind)
-        })
-    }
+pub unsafe fn get_integer_status<M: FmiModel>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+    unsafe { entry::<M>(c, "fmi2GetIntegerStatus", MASK_GET_STATUS, |inst| no_status(inst, "fmi2GetIntegerStatus", kind)) }
 }
 
 /// fmi2Terminated: always false (the pump never asks the master to stop).
 ///
 /// # Safety
 /// As [`entry`]; `value` is a valid pointer.
-pub unsafe fn get_boolean_status<M: FmiModel>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: FmiModel>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
     unsafe {
         entry::<M>(c, F, MASK_GET_STATUS, |inst| {
@@ -1373,16 +1187,8 @@ pub unsafe fn get_boolean_status<M: FmiModel>(
 
 /// # Safety
 /// As [`entry`].
-pub unsafe fn get_string_status<M: FmiModel>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    _value: *mut fmi2String,
-) -> fmi2Status {
-    unsafe {
-        entry::<M>(c, "fmi2GetStringStatus", MASK_GET_STATUS, |inst| {
-            no_status(inst, "fmi2GetStringStatus", kind)
-        })
-    }
+pub unsafe fn get_string_status<M: FmiModel>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+    unsafe { entry::<M>(c, "fmi2GetStringStatus", MASK_GET_STATUS, |inst| no_status(inst, "fmi2GetStringStatus", kind)) }
 }
 
 /// The model-exchange functions: exported so that importers which resolve every
@@ -1390,16 +1196,11 @@ pub unsafe fn get_string_status<M: FmiModel>(
 ///
 /// # Safety
 /// As [`entry`].
-pub unsafe fn model_exchange_only<M: FmiModel>(
-    c: fmi2Component,
-    fname: &'static str,
-) -> fmi2Status {
+pub unsafe fn model_exchange_only<M: FmiModel>(c: fmi2Component, fname: &'static str) -> fmi2Status {
     unsafe {
         entry::<M>(c, fname, MASK_ANY, |inst| {
-            inst.logger.error(&format!(
-                "{fname}: model exchange is not supported: {} is a co-simulation FMU",
-                M::MODEL_IDENTIFIER
-            ));
+            inst.logger
+                .error(&format!("{fname}: model exchange is not supported: {} is a co-simulation FMU", M::MODEL_IDENTIFIER));
             Status::Error
         })
     }

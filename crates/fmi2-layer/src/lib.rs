@@ -128,26 +128,14 @@ pub struct ModelError {
 
 impl ModelError {
     pub fn error(message: impl Into<String>) -> ModelError {
-        ModelError {
-            status: Status::Error,
-            message: message.into(),
-            refused: false,
-        }
+        ModelError { status: Status::Error, message: message.into(), refused: false }
     }
     pub fn discard(message: impl Into<String>) -> ModelError {
-        ModelError {
-            status: Status::Discard,
-            message: message.into(),
-            refused: false,
-        }
+        ModelError { status: Status::Discard, message: message.into(), refused: false }
     }
     /// fmi2Error for arguments the model refuses without doing anything.
     pub fn refused(message: impl Into<String>) -> ModelError {
-        ModelError {
-            status: Status::Error,
-            message: message.into(),
-            refused: true,
-        }
+        ModelError { status: Status::Error, message: message.into(), refused: true }
     }
 }
 
@@ -180,23 +168,13 @@ pub trait FmiModel: Sized {
     fn variables() -> &'static [Variable];
     /// A new instance holding the start values; `resources` is the FMU's resources folder.
     fn instantiate(resources: Option<PathBuf>) -> Self;
-    fn setup_experiment(
-        &mut self,
-        start_time: f64,
-        stop_time: Option<f64>,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>, log: &Logger) -> Result<(), ModelError>;
     /// Called by fmi2ExitInitializationMode; an error keeps the instance in initialization mode.
     fn exit_initialization(&mut self, log: &Logger) -> Result<(), ModelError>;
     /// The value of variable `index` (initialization mode and later).
     fn get(&mut self, index: usize, log: &Logger) -> Result<Value, ModelError>;
     /// Sets all the values or none of them.
-    fn set(
-        &mut self,
-        items: &[(usize, Value)],
-        phase: Phase,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
+    fn set(&mut self, items: &[(usize, Value)], phase: Phase, log: &Logger) -> Result<(), ModelError>;
     /// The communication time the model stands at.
     fn time(&self) -> f64;
     /// Advances from `t` by `h`; on failure the model is back at `t`.
@@ -207,12 +185,7 @@ pub trait FmiModel: Sized {
     fn check_snapshot(&self, snapshot: &Self::Snapshot, phase: Phase) -> Result<(), ModelError>;
     /// Restores a snapshot after every check (those of `check_snapshot` and those
     /// that need the model); a refused one leaves the model exactly as it was.
-    fn restore(
-        &mut self,
-        snapshot: &Self::Snapshot,
-        phase: Phase,
-        log: &Logger,
-    ) -> Result<(), ModelError>;
+    fn restore(&mut self, snapshot: &Self::Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError>;
     fn snapshot_to_bytes(snapshot: &Self::Snapshot) -> Vec<u8>;
     fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String>;
 }

@@ -21,14 +21,8 @@ pub const LOG_EVENTS: &str = "logEvents";
 pub const LOG_CALLS: &str = "logCalls";
 
 /// The categories this layer logs under; modelDescription.xml must declare them (a test).
-pub const CATEGORIES: [&str; 6] = [
-    LOG_STATUS_WARNING,
-    LOG_STATUS_DISCARD,
-    LOG_STATUS_ERROR,
-    LOG_STATUS_FATAL,
-    LOG_EVENTS,
-    LOG_CALLS,
-];
+pub const CATEGORIES: [&str; 6] =
+    [LOG_STATUS_WARNING, LOG_STATUS_DISCARD, LOG_STATUS_ERROR, LOG_STATUS_FATAL, LOG_EVENTS, LOG_CALLS];
 
 pub struct Logger {
     callback: fmi2CallbackLogger,
@@ -50,29 +44,14 @@ impl Logger {
         categories: &[(&str, &str)],
         logging_on: bool,
     ) -> Logger {
-        let mut enabled: Vec<(String, bool)> = categories
-            .iter()
-            .map(|(c, _)| {
-                (
-                    c.to_string(),
-                    !matches!(*c, LOG_EVENTS | LOG_CALLS) || logging_on,
-                )
-            })
-            .collect();
+        let mut enabled: Vec<(String, bool)> =
+            categories.iter().map(|(c, _)| (c.to_string(), !matches!(*c, LOG_EVENTS | LOG_CALLS) || logging_on)).collect();
         for c in CATEGORIES {
             if !enabled.iter().any(|(n, _)| n == c) {
-                enabled.push((
-                    c.to_string(),
-                    !matches!(c, LOG_EVENTS | LOG_CALLS) || logging_on,
-                ));
+                enabled.push((c.to_string(), !matches!(c, LOG_EVENTS | LOG_CALLS) || logging_on));
             }
         }
-        Logger {
-            callback,
-            environment,
-            instance_name: c_text(instance_name),
-            enabled,
-        }
+        Logger { callback, environment, instance_name: c_text(instance_name), enabled }
     }
 
     /// A logger that goes nowhere (for unit tests of a model).
@@ -98,15 +77,9 @@ impl Logger {
             }
             return Ok(());
         }
-        if let Some(bad) = categories
-            .iter()
-            .find(|c| !self.enabled.iter().any(|(n, _)| n == *c))
-        {
+        if let Some(bad) = categories.iter().find(|c| !self.enabled.iter().any(|(n, _)| n == *c)) {
             let known: Vec<&str> = self.enabled.iter().map(|(n, _)| n.as_str()).collect();
-            return Err(format!(
-                "unknown log category {bad:?}: the categories are {}",
-                known.join(", ")
-            ));
+            return Err(format!("unknown log category {bad:?}: the categories are {}", known.join(", ")));
         }
         for (n, e) in self.enabled.iter_mut() {
             if categories.iter().any(|c| c == n) {

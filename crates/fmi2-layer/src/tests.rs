@@ -95,20 +95,9 @@ impl FmiModel for Toy {
         &VARS
     }
     fn instantiate(_: Option<PathBuf>) -> Self {
-        Toy {
-            x: 1.0,
-            p: 2.0,
-            boom: 0,
-            t: 0.0,
-            y: 0.0,
-        }
+        Toy { x: 1.0, p: 2.0, boom: 0, t: 0.0, y: 0.0 }
     }
-    fn setup_experiment(
-        &mut self,
-        start: f64,
-        _: Option<f64>,
-        _: &Logger,
-    ) -> Result<(), ModelError> {
+    fn setup_experiment(&mut self, start: f64, _: Option<f64>, _: &Logger) -> Result<(), ModelError> {
         self.t = start;
         Ok(())
     }
@@ -161,23 +150,14 @@ impl FmiModel for Toy {
         Ok(())
     }
     fn snapshot_to_bytes(s: &Toy) -> Vec<u8> {
-        [s.x, s.p, s.boom as f64, s.t, s.y]
-            .iter()
-            .flat_map(|v| v.to_le_bytes())
-            .collect()
+        [s.x, s.p, s.boom as f64, s.t, s.y].iter().flat_map(|v| v.to_le_bytes()).collect()
     }
     fn snapshot_from_bytes(b: &[u8]) -> Result<Toy, String> {
         if b.len() != 40 {
             return Err("40 bytes expected".into());
         }
         let f = |k: usize| f64::from_le_bytes(b[8 * k..8 * k + 8].try_into().unwrap());
-        Ok(Toy {
-            x: f(0),
-            p: f(1),
-            boom: f(2) as i32,
-            t: f(3),
-            y: f(4),
-        })
+        Ok(Toy { x: f(0), p: f(1), boom: f(2) as i32, t: f(3), y: f(4) })
     }
 }
 
@@ -194,23 +174,13 @@ impl log::Log for Capture {
         true
     }
     fn log(&self, r: &log::Record) {
-        messages()
-            .lock()
-            .unwrap()
-            .entry(r.target().to_string())
-            .or_default()
-            .push(r.args().to_string());
+        messages().lock().unwrap().entry(r.target().to_string()).or_default().push(r.args().to_string());
     }
     fn flush(&self) {}
 }
 
 fn log_of(name: &str) -> Vec<String> {
-    messages()
-        .lock()
-        .unwrap()
-        .get(name)
-        .cloned()
-        .unwrap_or_default()
+    messages().lock().unwrap().get(name).cloned().unwrap_or_default()
 }
 
 struct Toyc {
@@ -236,37 +206,16 @@ impl Toyc {
         let n = CString::new(name).unwrap();
         let guid = CString::new(Toy::GUID).unwrap();
         let c = unsafe {
-            i::instantiate::<Toy>(
-                n.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*callbacks,
-                0,
-                0,
-            )
+            i::instantiate::<Toy>(n.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*callbacks, 0, 0)
         };
         assert!(!c.is_null());
-        Toyc {
-            c,
-            name: name.into(),
-            _callbacks: callbacks,
-        }
+        Toyc { c, name: name.into(), _callbacks: callbacks }
     }
     fn init(&self) {
         unsafe {
-            assert_eq!(
-                i::setup_experiment::<Toy>(self.c, 0, 0.0, 0.0, 0, 0.0),
-                fmi2Status_fmi2OK
-            );
-            assert_eq!(
-                i::enter_initialization_mode::<Toy>(self.c),
-                fmi2Status_fmi2OK
-            );
-            assert_eq!(
-                i::exit_initialization_mode::<Toy>(self.c),
-                fmi2Status_fmi2OK
-            );
+            assert_eq!(i::setup_experiment::<Toy>(self.c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+            assert_eq!(i::enter_initialization_mode::<Toy>(self.c), fmi2Status_fmi2OK);
+            assert_eq!(i::exit_initialization_mode::<Toy>(self.c), fmi2Status_fmi2OK);
         }
     }
     fn set_real(&self, vr: &[u32], v: &[f64]) -> fmi2Status {
@@ -293,19 +242,9 @@ fn a_panic_in_the_model_is_caught_logged_and_answers_fatal() {
     let t = Toyc::new("panics");
     t.init();
     let boom = 1;
-    assert_eq!(
-        unsafe { i::set::<Toy, i::Integer>(t.c, &4, 1, &boom) },
-        fmi2Status_fmi2OK
-    );
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) },
-        fmi2Status_fmi2Fatal
-    );
-    assert!(
-        t.last().contains("panic: boom in the model"),
-        "{}",
-        t.last()
-    );
+    assert_eq!(unsafe { i::set::<Toy, i::Integer>(t.c, &4, 1, &boom) }, fmi2Status_fmi2OK);
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) }, fmi2Status_fmi2Fatal);
+    assert!(t.last().contains("panic: boom in the model"), "{}", t.last());
     // nothing but fmi2FreeInstance afterwards
     assert_eq!(t.get_real(3).0, fmi2Status_fmi2Fatal);
     assert!(t.last().contains("fatal error"), "{}", t.last());
@@ -314,85 +253,36 @@ fn a_panic_in_the_model_is_caught_logged_and_answers_fatal() {
 #[test]
 fn calls_outside_their_states_are_errors_that_change_nothing() {
     let t = Toyc::new("states");
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) },
-        fmi2Status_fmi2Error
-    );
-    assert!(
-        t.last().contains("fmi2DoStep: illegal call sequence") && t.last().contains("instantiated")
-    );
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) }, fmi2Status_fmi2Error);
+    assert!(t.last().contains("fmi2DoStep: illegal call sequence") && t.last().contains("instantiated"));
     assert_eq!(t.get_real(3).0, fmi2Status_fmi2Error);
     t.init();
-    assert_eq!(
-        unsafe { i::enter_initialization_mode::<Toy>(t.c) },
-        fmi2Status_fmi2Error
-    );
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.0, 0.5, 1) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::enter_initialization_mode::<Toy>(t.c) }, fmi2Status_fmi2Error);
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 0.5, 1) }, fmi2Status_fmi2OK);
     assert_eq!(t.get_real(3), (fmi2Status_fmi2OK, 1.0));
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.25, 0.5, 1) },
-        fmi2Status_fmi2Error,
-        "not where the FMU stands"
-    );
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.5, -1.0, 1) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.25, 0.5, 1) }, fmi2Status_fmi2Error, "not where the FMU stands");
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.5, -1.0, 1) }, fmi2Status_fmi2Error);
     assert_eq!(unsafe { i::cancel_step::<Toy>(t.c) }, fmi2Status_fmi2Error);
     assert!(t.last().contains("fmi2Pending"));
     assert_eq!(t.get_real(3), (fmi2Status_fmi2OK, 1.0), "unchanged");
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(std::ptr::null_mut(), 0.0, 0.1, 1) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::do_step::<Toy>(std::ptr::null_mut(), 0.0, 0.1, 1) }, fmi2Status_fmi2Error);
 }
 
 #[test]
 fn sets_are_checked_all_before_any_is_applied() {
     let t = Toyc::new("sets");
-    assert_eq!(
-        t.set_real(&[1, 1], &[5.0, 50.0]),
-        fmi2Status_fmi2Discard,
-        "an input out of range"
-    );
-    assert!(
-        t.last().contains("`x`") && t.last().contains("50") && t.last().contains("0 to 10"),
-        "{}",
-        t.last()
-    );
-    assert_eq!(
-        t.set_real(&[2], &[-1.0]),
-        fmi2Status_fmi2Error,
-        "a parameter out of range"
-    );
+    assert_eq!(t.set_real(&[1, 1], &[5.0, 50.0]), fmi2Status_fmi2Discard, "an input out of range");
+    assert!(t.last().contains("`x`") && t.last().contains("50") && t.last().contains("0 to 10"), "{}", t.last());
+    assert_eq!(t.set_real(&[2], &[-1.0]), fmi2Status_fmi2Error, "a parameter out of range");
     assert_eq!(t.set_real(&[3], &[1.0]), fmi2Status_fmi2Error, "an output");
-    assert_eq!(
-        t.set_real(&[99], &[1.0]),
-        fmi2Status_fmi2Error,
-        "unknown value reference"
-    );
+    assert_eq!(t.set_real(&[99], &[1.0]), fmi2Status_fmi2Error, "unknown value reference");
     assert_eq!(t.set_real(&[1], &[f64::NAN]), fmi2Status_fmi2Discard);
     t.init();
-    assert_eq!(
-        t.get_real(1),
-        (fmi2Status_fmi2OK, 1.0),
-        "x was never changed"
-    );
-    assert_eq!(
-        t.set_real(&[2], &[3.0]),
-        fmi2Status_fmi2Error,
-        "fixed after initialization"
-    );
+    assert_eq!(t.get_real(1), (fmi2Status_fmi2OK, 1.0), "x was never changed");
+    assert_eq!(t.set_real(&[2], &[3.0]), fmi2Status_fmi2Error, "fixed after initialization");
     assert!(t.last().contains("fixed parameter"), "{}", t.last());
     let boom = 2;
-    assert_eq!(
-        unsafe { i::set::<Toy, i::Integer>(t.c, &4, 1, &boom) },
-        fmi2Status_fmi2OK,
-        "tunable"
-    );
+    assert_eq!(unsafe { i::set::<Toy, i::Integer>(t.c, &4, 1, &boom) }, fmi2Status_fmi2OK, "tunable");
     assert_eq!(t.set_real(&[1], &[3.0]), fmi2Status_fmi2OK);
 }
 
@@ -401,144 +291,68 @@ fn debug_logging_switches_categories_and_refuses_unknown_ones() {
     let t = Toyc::new("logging");
     let cats = [CString::new("logNope").unwrap()];
     let ptrs: Vec<*const std::ffi::c_char> = cats.iter().map(|c| c.as_ptr()).collect();
-    assert_eq!(
-        unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) }, fmi2Status_fmi2Error);
     assert!(t.last().contains("logNope") && t.last().contains("logStatusError"));
     // all off (as fmpy does to silence debug output): errors and discards still
     // say why, calls are no longer listed
-    assert_eq!(
-        unsafe { i::set_debug_logging::<Toy>(t.c, 0, 0, std::ptr::null()) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 0, 0, std::ptr::null()) }, fmi2Status_fmi2OK);
     let before = log_of("logging").len();
     assert_eq!(t.set_real(&[99], &[1.0]), fmi2Status_fmi2Error);
     assert_eq!(t.set_real(&[1], &[50.0]), fmi2Status_fmi2Discard);
     let log = log_of("logging");
     assert_eq!(log.len(), before + 2, "{:?}", &log[before..]);
-    assert!(
-        log[before].contains("unknown value reference 99"),
-        "{}",
-        log[before]
-    );
-    assert!(
-        log[before + 1].contains("`x`") && log[before + 1].contains("50"),
-        "{}",
-        log[before + 1]
-    );
+    assert!(log[before].contains("unknown value reference 99"), "{}", log[before]);
+    assert!(log[before + 1].contains("`x`") && log[before + 1].contains("50"), "{}", log[before + 1]);
     // naming the status categories does not switch them off either
-    let cats = [
-        CString::new("logStatusError").unwrap(),
-        CString::new("logStatusDiscard").unwrap(),
-    ];
+    let cats = [CString::new("logStatusError").unwrap(), CString::new("logStatusDiscard").unwrap()];
     let ptrs: Vec<*const std::ffi::c_char> = cats.iter().map(|c| c.as_ptr()).collect();
-    assert_eq!(
-        unsafe { i::set_debug_logging::<Toy>(t.c, 0, 2, ptrs.as_ptr()) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 0, 2, ptrs.as_ptr()) }, fmi2Status_fmi2OK);
     assert_eq!(t.set_real(&[98], &[1.0]), fmi2Status_fmi2Error);
-    assert!(
-        t.last().contains("unknown value reference 98"),
-        "{}",
-        t.last()
-    );
+    assert!(t.last().contains("unknown value reference 98"), "{}", t.last());
     // a '%' in a message is printed, not interpreted
-    assert_eq!(
-        unsafe { i::set_debug_logging::<Toy>(t.c, 1, 0, std::ptr::null()) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 0, std::ptr::null()) }, fmi2Status_fmi2OK);
     let pct = [CString::new("50%s%n").unwrap()];
     let ptrs: Vec<*const std::ffi::c_char> = pct.iter().map(|c| c.as_ptr()).collect();
-    assert_eq!(
-        unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) }, fmi2Status_fmi2Error);
     let log = log_of("logging");
     assert!(log.iter().any(|m| m.contains("\"50%s%n\"")), "{log:?}");
-    assert!(
-        log.iter()
-            .any(|m| m.contains("fmi2SetDebugLogging -> fmi2Error")),
-        "logCalls is on: {log:?}"
-    );
+    assert!(log.iter().any(|m| m.contains("fmi2SetDebugLogging -> fmi2Error")), "logCalls is on: {log:?}");
 }
 
 #[test]
 fn fmu_states_restore_the_model_and_the_state_machine_and_round_trip_as_bytes() {
     let t = Toyc::new("states-bytes");
     let mut early: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { i::get_fmu_state::<Toy>(t.c, &mut early) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::get_fmu_state::<Toy>(t.c, &mut early) }, fmi2Status_fmi2OK);
     t.init();
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.0, 1.0, 1) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 1.0, 1) }, fmi2Status_fmi2OK);
     let mut late: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { i::get_fmu_state::<Toy>(t.c, &mut late) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::get_fmu_state::<Toy>(t.c, &mut late) }, fmi2Status_fmi2OK);
     let mut size = 0usize;
-    assert_eq!(
-        unsafe { i::serialized_fmu_state_size::<Toy>(t.c, late, &mut size) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::serialized_fmu_state_size::<Toy>(t.c, late, &mut size) }, fmi2Status_fmi2OK);
     let mut buf = vec![0 as fmi2Byte; size];
-    assert_eq!(
-        unsafe { i::serialize_fmu_state::<Toy>(t.c, late, buf.as_mut_ptr(), size - 1) },
-        fmi2Status_fmi2Error
-    );
-    assert_eq!(
-        unsafe { i::serialize_fmu_state::<Toy>(t.c, late, buf.as_mut_ptr(), size) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::serialize_fmu_state::<Toy>(t.c, late, buf.as_mut_ptr(), size - 1) }, fmi2Status_fmi2Error);
+    assert_eq!(unsafe { i::serialize_fmu_state::<Toy>(t.c, late, buf.as_mut_ptr(), size) }, fmi2Status_fmi2OK);
     // back to before initialization: instantiated again, doStep refused
-    assert_eq!(
-        unsafe { i::set_fmu_state::<Toy>(t.c, early) },
-        fmi2Status_fmi2OK
-    );
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 1.0, 1.0, 1) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::set_fmu_state::<Toy>(t.c, early) }, fmi2Status_fmi2OK);
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 1.0, 1.0, 1) }, fmi2Status_fmi2Error);
     // and forward again through the bytes
     let mut again: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { i::deserialize_fmu_state::<Toy>(t.c, buf.as_ptr(), size, &mut again) },
-        fmi2Status_fmi2OK
-    );
-    assert_eq!(
-        unsafe { i::set_fmu_state::<Toy>(t.c, again) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::deserialize_fmu_state::<Toy>(t.c, buf.as_ptr(), size, &mut again) }, fmi2Status_fmi2OK);
+    assert_eq!(unsafe { i::set_fmu_state::<Toy>(t.c, again) }, fmi2Status_fmi2OK);
     assert_eq!(t.get_real(3), (fmi2Status_fmi2OK, 2.0));
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 1.0, 1.0, 1) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 1.0, 1.0, 1) }, fmi2Status_fmi2OK);
     let mut lst = 0.0;
-    assert_eq!(
-        unsafe { i::get_real_status::<Toy>(t.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut lst) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::get_real_status::<Toy>(t.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut lst) }, fmi2Status_fmi2OK);
     assert_eq!(lst, 2.0);
     for mut s in [early, late, again] {
-        assert_eq!(
-            unsafe { i::free_fmu_state::<Toy>(t.c, &mut s) },
-            fmi2Status_fmi2OK
-        );
+        assert_eq!(unsafe { i::free_fmu_state::<Toy>(t.c, &mut s) }, fmi2Status_fmi2OK);
         assert!(s.is_null());
     }
     // bytes of another FMU are refused
     buf[13] ^= 1;
     let mut bad: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { i::deserialize_fmu_state::<Toy>(t.c, buf.as_ptr(), size, &mut bad) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::deserialize_fmu_state::<Toy>(t.c, buf.as_ptr(), size, &mut bad) }, fmi2Status_fmi2Error);
     assert!(bad.is_null());
 }
 
@@ -599,10 +413,7 @@ fn instantiate_refuses_wrong_type_guid_or_name() {
         assert_eq!(CStr::from_ptr(i::get_version()).to_str().unwrap(), "2.0");
     }
     let log = log_of("refused").join("\n");
-    assert!(
-        log.contains("co-simulation") && log.contains("{other}"),
-        "{log}"
-    );
+    assert!(log.contains("co-simulation") && log.contains("{other}"), "{log}");
 }
 
 #[test]
@@ -610,20 +421,10 @@ fn refused_calls_are_listed_under_log_calls() {
     let t = Toyc::new("refused-calls");
     let on = [CString::new("logCalls").unwrap()];
     let ptrs: Vec<*const std::ffi::c_char> = on.iter().map(|c| c.as_ptr()).collect();
-    assert_eq!(
-        unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) },
-        fmi2Status_fmi2OK
-    );
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) },
-        fmi2Status_fmi2Error
-    );
+    assert_eq!(unsafe { i::set_debug_logging::<Toy>(t.c, 1, 1, ptrs.as_ptr()) }, fmi2Status_fmi2OK);
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 0.1, 1) }, fmi2Status_fmi2Error);
     let log = log_of("refused-calls");
-    assert!(
-        log.iter()
-            .any(|m| m.contains("fmi2DoStep -> fmi2Error") && m.contains("instantiated")),
-        "{log:?}"
-    );
+    assert!(log.iter().any(|m| m.contains("fmi2DoStep -> fmi2Error") && m.contains("instantiated")), "{log:?}");
 }
 
 /// A serialized state: flip any bit, cut it, or add to it, and it is refused.
@@ -631,25 +432,13 @@ fn refused_calls_are_listed_under_log_calls() {
 fn serialized_states_are_refused_when_damaged_cut_or_extended() {
     let t = Toyc::new("state-bytes-damaged");
     t.init();
-    assert_eq!(
-        unsafe { i::do_step::<Toy>(t.c, 0.0, 1.0, 1) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::do_step::<Toy>(t.c, 0.0, 1.0, 1) }, fmi2Status_fmi2OK);
     let mut st: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { i::get_fmu_state::<Toy>(t.c, &mut st) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::get_fmu_state::<Toy>(t.c, &mut st) }, fmi2Status_fmi2OK);
     let mut size = 0usize;
-    assert_eq!(
-        unsafe { i::serialized_fmu_state_size::<Toy>(t.c, st, &mut size) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::serialized_fmu_state_size::<Toy>(t.c, st, &mut size) }, fmi2Status_fmi2OK);
     let mut buf = vec![0 as fmi2Byte; size];
-    assert_eq!(
-        unsafe { i::serialize_fmu_state::<Toy>(t.c, st, buf.as_mut_ptr(), size) },
-        fmi2Status_fmi2OK
-    );
+    assert_eq!(unsafe { i::serialize_fmu_state::<Toy>(t.c, st, buf.as_mut_ptr(), size) }, fmi2Status_fmi2OK);
     let load = |b: &[fmi2Byte]| {
         let mut s: fmi2FMUstate = std::ptr::null_mut();
         let status = unsafe { i::deserialize_fmu_state::<Toy>(t.c, b.as_ptr(), b.len(), &mut s) };

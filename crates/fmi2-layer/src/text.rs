@@ -22,9 +22,7 @@ pub fn short(s: &str) -> String {
 pub fn cap(s: &str) -> std::borrow::Cow<'_, str> {
     match s.char_indices().nth(MAX_MESSAGE) {
         None => s.into(),
-        Some((cut, _)) => {
-            format!("{}... (message cut: {} bytes in all)", &s[..cut], s.len()).into()
-        }
+        Some((cut, _)) => format!("{}... (message cut: {} bytes in all)", &s[..cut], s.len()).into(),
     }
 }
 

@@ -13,11 +13,7 @@ pub fn resource_path(location: &str) -> Option<PathBuf> {
         Some(s) if s.eq_ignore_ascii_case("file:") => &location[5..],
         _ => {
             // No scheme: a path as it is (some importers pass one).
-            return if location.contains("://") {
-                None
-            } else {
-                Some(PathBuf::from(location))
-            };
+            return if location.contains("://") { None } else { Some(PathBuf::from(location)) };
         }
     };
     let path = if let Some(after) = rest.strip_prefix("//") {
@@ -63,23 +59,11 @@ mod tests {
 
     #[test]
     fn file_uris_of_every_common_form_become_paths() {
-        assert_eq!(
-            resource_path("file:///tmp/x%20y/resources"),
-            Some(PathBuf::from("/tmp/x y/resources"))
-        );
+        assert_eq!(resource_path("file:///tmp/x%20y/resources"), Some(PathBuf::from("/tmp/x y/resources")));
         assert_eq!(resource_path("file:/tmp/r"), Some(PathBuf::from("/tmp/r")));
-        assert_eq!(
-            resource_path("file://localhost/tmp/r/"),
-            Some(PathBuf::from("/tmp/r/"))
-        );
-        assert_eq!(
-            resource_path("FILE:///tmp/r"),
-            Some(PathBuf::from("/tmp/r"))
-        );
-        assert_eq!(
-            resource_path("/plain/path"),
-            Some(PathBuf::from("/plain/path"))
-        );
+        assert_eq!(resource_path("file://localhost/tmp/r/"), Some(PathBuf::from("/tmp/r/")));
+        assert_eq!(resource_path("FILE:///tmp/r"), Some(PathBuf::from("/tmp/r")));
+        assert_eq!(resource_path("/plain/path"), Some(PathBuf::from("/plain/path")));
         assert_eq!(resource_path("file://server/share"), None);
         assert_eq!(resource_path("http://example.com/r"), None);
         assert_eq!(resource_path(""), None);

@@ -105,22 +105,12 @@ impl Variable {
     /// message names the variable, the value and the allowed range.
     pub fn check_number(&self, x: f64) -> Result<(), String> {
         if !x.is_finite() {
-            return Err(format!(
-                "non-finite value {} for `{}`: allowed {}",
-                num(x),
-                self.name,
-                self.range_text()
-            ));
+            return Err(format!("non-finite value {} for `{}`: allowed {}", num(x), self.name, self.range_text()));
         }
         let below = self.min.is_some_and(|lo| x < lo);
         let above = self.max.is_some_and(|hi| x > hi);
         if below || above {
-            return Err(format!(
-                "invalid value {} for `{}`: allowed {}",
-                num(x),
-                self.name,
-                self.range_text()
-            ));
+            return Err(format!("invalid value {} for `{}`: allowed {}", num(x), self.name, self.range_text()));
         }
         Ok(())
     }
@@ -128,8 +118,6 @@ impl Variable {
     /// May this variable be set at all (by fmi2Set*)?
     pub fn is_settable(&self) -> bool {
         matches!(self.causality, Causality::Parameter | Causality::Input)
-            || (self.causality == Causality::Local
-                && self.initial != Some(Initial::Calculated)
-                && self.start.is_some())
+            || (self.causality == Causality::Local && self.initial != Some(Initial::Calculated) && self.start.is_some())
     }
 }

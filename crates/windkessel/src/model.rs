@@ -70,34 +70,20 @@ pub struct Snapshot {
 
 impl Windkessel {
     fn bed(&self) -> Bed {
-        Bed {
-            c: self.values.c,
-            r: self.values.r,
-            c_v: self.values.c_v,
-        }
+        Bed { c: self.values.c, r: self.values.r, c_v: self.values.c_v }
     }
 
     /// The pressures now: the state, or the start values before it exists.
     fn pressures(&self) -> Pressures {
         self.state.unwrap_or(Pressures {
             p_a: self.values.p_a_start,
-            p_v: if self.values.c_v > 0.0 {
-                self.values.p_v_start
-            } else {
-                0.0
-            },
+            p_v: if self.values.c_v > 0.0 { self.values.p_v_start } else { 0.0 },
         })
     }
 
     fn source(&self, t: f64) -> f64 {
         let v = &self.values;
-        source::pressure(
-            t,
-            v.heart_rate,
-            v.source_mean,
-            v.source_pulse,
-            v.source_scale,
-        )
+        source::pressure(t, v.heart_rate, v.source_mean, v.source_pulse, v.source_scale)
     }
 }
 
@@ -133,10 +119,7 @@ fn finite(name: &str, x: f64) -> Result<(), String> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err(format!(
-            "the state's {name} is {}: allowed a finite number",
-            num(x)
-        ))
+        Err(format!("the state's {name} is {}: allowed a finite number", num(x)))
     }
 }
 
@@ -152,20 +135,10 @@ impl FmiModel for Windkessel {
     }
 
     fn instantiate(_resources: Option<std::path::PathBuf>) -> Self {
-        Windkessel {
-            values: Values::start(),
-            start_time: 0.0,
-            time: 0.0,
-            state: None,
-        }
+        Windkessel { values: Values::start(), start_time: 0.0, time: 0.0, state: None }
     }
 
-    fn setup_experiment(
-        &mut self,
-        start_time: f64,
-        _stop: Option<f64>,
-        _log: &Logger,
-    ) -> Result<(), ModelError> {
+    fn setup_experiment(&mut self, start_time: f64, _stop: Option<f64>, _log: &Logger) -> Result<(), ModelError> {
         self.start_time = start_time;
         self.time = start_time;
         Ok(())
@@ -186,34 +159,19 @@ impl FmiModel for Windkessel {
     }
 
     fn get(&mut self, index: usize, _log: &Logger) -> Result<Value, ModelError> {
-        let var = Var::from_index(index)
-            .ok_or_else(|| ModelError::error(format!("no variable {index}")))?;
+        let var = Var::from_index(index).ok_or_else(|| ModelError::error(format!("no variable {index}")))?;
         if let Some(v) = self.values.get(var) {
             return Ok(v);
         }
-        let view = View {
-            s: self.pressures(),
-            bed: self.bed(),
-            p_s: self.source(self.time),
-        };
-        table::output(&view, var)
-            .ok_or_else(|| ModelError::error(format!("`{}` is not bound", var.info().name)))
+        let view = View { s: self.pressures(), bed: self.bed(), p_s: self.source(self.time) };
+        table::output(&view, var).ok_or_else(|| ModelError::error(format!("`{}` is not bound", var.info().name)))
     }
 
-    fn set(
-        &mut self,
-        items: &[(usize, Value)],
-        _phase: Phase,
-        _log: &Logger,
-    ) -> Result<(), ModelError> {
+    fn set(&mut self, items: &[(usize, Value)], _phase: Phase, _log: &Logger) -> Result<(), ModelError> {
         let mut next = self.values.clone();
         for (index, value) in items {
-            let var = Var::from_index(*index)
-                .ok_or_else(|| ModelError::error(format!("no variable {index}")))?;
-            check_value(var, value).map_err(|e| ModelError {
-                message: format!("{}; nothing applied", e.message),
-                ..e
-            })?;
+            let var = Var::from_index(*index).ok_or_else(|| ModelError::error(format!("no variable {index}")))?;
+            check_value(var, value).map_err(|e| ModelError { message: format!("{}; nothing applied", e.message), ..e })?;
             next.store(var, value.clone()).map_err(ModelError::error)?;
         }
         // all or nothing: only now do the values change
@@ -233,12 +191,7 @@ impl FmiModel for Windkessel {
     }
 
     fn save(&mut self, _log: &Logger) -> Result<Snapshot, ModelError> {
-        Ok(Snapshot {
-            values: self.values.clone(),
-            start_time: self.start_time,
-            time: self.time,
-            state: self.state,
-        })
+        Ok(Snapshot { values: self.values.clone(), start_time: self.start_time, time: self.time, state: self.state })
     }
 
     fn check_snapshot(&self, s: &Snapshot, _phase: Phase) -> Result<(), ModelError> {
@@ -276,13 +229,9 @@ impl FmiModel for Windkessel {
     }
 
     fn snapshot_from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
-        let (s, rest) = postcard::take_from_bytes(bytes)
-            .map_err(|e| format!("cannot read the serialized state: {e}"))?;
+        let (s, rest) = postcard::take_from_bytes(bytes).map_err(|e| format!("cannot read the serialized state: {e}"))?;
         if !rest.is_empty() {
-            return Err(format!(
-                "the serialized state has {} bytes after its end",
-                rest.len()
-            ));
+            return Err(format!("the serialized state has {} bytes after its end", rest.len()));
         }
         Ok(s)
     }
@@ -293,11 +242,8 @@ mod tests {
     use super::*;
 
     fn xml() -> fmi2_layer::description::ModelDescription {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/modelDescription/modelDescription.xml"
-        ))
-        .unwrap();
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
         fmi2_layer::description::parse(&text).unwrap()
     }
 
@@ -306,16 +252,8 @@ mod tests {
         let md = xml();
         assert_eq!(table::GUID, md.guid);
         assert_eq!(md.model_variables.variables.len(), table::VARIABLES.len());
-        for (x, t) in md
-            .model_variables
-            .variables
-            .iter()
-            .zip(table::VARIABLES.iter())
-        {
-            assert_eq!(
-                (x.name.as_str(), x.value_reference),
-                (t.name, t.value_reference)
-            );
+        for (x, t) in md.model_variables.variables.iter().zip(table::VARIABLES.iter()) {
+            assert_eq!((x.name.as_str(), x.value_reference), (t.name, t.value_reference));
         }
     }
 
@@ -325,26 +263,10 @@ mod tests {
         let log = Logger::silent();
         let c = Var::C as usize;
         let r = Var::R as usize;
-        let e = m
-            .set(
-                &[(r, Value::Real(5.0)), (c, Value::Real(0.0))],
-                Phase::Setup,
-                &log,
-            )
-            .unwrap_err();
-        assert!(
-            e.message.contains("`C`") && e.message.contains("allowed > 0"),
-            "{}",
-            e.message
-        );
+        let e = m.set(&[(r, Value::Real(5.0)), (c, Value::Real(0.0))], Phase::Setup, &log).unwrap_err();
+        assert!(e.message.contains("`C`") && e.message.contains("allowed > 0"), "{}", e.message);
         assert_eq!(m.values.r, 10.0, "all or nothing: R kept");
-        let e = m
-            .set(&[(r, Value::Real(0.0))], Phase::Setup, &log)
-            .unwrap_err();
-        assert!(
-            e.message.contains("invalid value 0 for `R`"),
-            "{}",
-            e.message
-        );
+        let e = m.set(&[(r, Value::Real(0.0))], Phase::Setup, &log).unwrap_err();
+        assert!(e.message.contains("invalid value 0 for `R`"), "{}", e.message);
     }
 }

@@ -42,19 +42,13 @@ impl Bed {
         let relax = -(-h / self.tau()).exp_m1();
         let qr = q * self.r;
         if self.c_v == 0.0 {
-            Pressures {
-                p_a: s.p_a + (qr - s.p_a) * relax,
-                p_v: 0.0,
-            }
+            Pressures { p_a: s.p_a + (qr - s.p_a) * relax, p_v: 0.0 }
         } else {
             let v = self.c * s.p_a + self.c_v * s.p_v;
             let d0 = s.p_a - s.p_v;
             let d = d0 + (qr - d0) * relax;
             let sum = self.c + self.c_v;
-            Pressures {
-                p_a: (v + self.c_v * d) / sum,
-                p_v: (v - self.c * d) / sum,
-            }
+            Pressures { p_a: (v + self.c_v * d) / sum, p_v: (v - self.c * d) / sum }
         }
     }
 }
@@ -78,46 +72,19 @@ mod tests {
 
     #[test]
     fn exact_step_matches_the_ode() {
-        for bed in [
-            Bed {
-                c: 0.05,
-                r: 10.0,
-                c_v: 0.0,
-            },
-            Bed {
-                c: 0.05,
-                r: 10.0,
-                c_v: 0.2,
-            },
-        ] {
-            let s0 = Pressures {
-                p_a: 3.0,
-                p_v: if bed.c_v > 0.0 { -1.0 } else { 0.0 },
-            };
+        for bed in [Bed { c: 0.05, r: 10.0, c_v: 0.0 }, Bed { c: 0.05, r: 10.0, c_v: 0.2 }] {
+            let s0 = Pressures { p_a: 3.0, p_v: if bed.c_v > 0.0 { -1.0 } else { 0.0 } };
             let exact = bed.step(s0, 2.0, 0.7);
             let approx = euler(&bed, s0, 2.0, 0.7, 200_000);
-            assert!(
-                (exact.p_a - approx.p_a).abs() < 1e-4,
-                "{bed:?}: {exact:?} vs {approx:?}"
-            );
-            assert!(
-                (exact.p_v - approx.p_v).abs() < 1e-4,
-                "{bed:?}: {exact:?} vs {approx:?}"
-            );
+            assert!((exact.p_a - approx.p_a).abs() < 1e-4, "{bed:?}: {exact:?} vs {approx:?}");
+            assert!((exact.p_v - approx.p_v).abs() < 1e-4, "{bed:?}: {exact:?} vs {approx:?}");
         }
     }
 
     #[test]
     fn one_step_equals_many() {
-        let bed = Bed {
-            c: 1e-3,
-            r: 1000.0,
-            c_v: 0.01,
-        };
-        let s0 = Pressures {
-            p_a: 100.0,
-            p_v: 5.0,
-        };
+        let bed = Bed { c: 1e-3, r: 1000.0, c_v: 0.01 };
+        let s0 = Pressures { p_a: 100.0, p_v: 5.0 };
         let one = bed.step(s0, 1.5, 2.0);
         let mut many = s0;
         for _ in 0..1000 {

@@ -5,27 +5,11 @@
 //! prints these coefficients; docs/coupling.md shows it.
 
 /// cos(2 pi k theta) coefficients, k = 1..8.
-pub const COS: [f64; 8] = [
-    -8.736118e-03,
-    -1.610476e-01,
-    -8.289555e-02,
-    -6.447634e-03,
-    -1.864735e-02,
-    -1.964075e-02,
-    1.097966e-03,
-    -9.184667e-03,
-];
+pub const COS: [f64; 8] =
+    [-8.736118e-03, -1.610476e-01, -8.289555e-02, -6.447634e-03, -1.864735e-02, -1.964075e-02, 1.097966e-03, -9.184667e-03];
 /// sin(2 pi k theta) coefficients, k = 1..8.
-pub const SIN: [f64; 8] = [
-    3.988462e-01,
-    1.193650e-01,
-    -2.248214e-02,
-    -8.733923e-03,
-    1.484781e-02,
-    -7.752432e-03,
-    -2.117639e-03,
-    7.528933e-03,
-];
+pub const SIN: [f64; 8] =
+    [3.988462e-01, 1.193650e-01, -2.248214e-02, -8.733923e-03, 1.484781e-02, -7.752432e-03, -2.117639e-03, 7.528933e-03];
 
 /// w(theta): the unit shape at beat phase theta (any real; period 1).
 pub fn shape(theta: f64) -> f64 {
@@ -55,8 +39,7 @@ mod tests {
         let n = 20_000;
         let w: Vec<f64> = (0..n).map(|i| shape(i as f64 / n as f64)).collect();
         let mean = w.iter().sum::<f64>() / n as f64;
-        let span =
-            w.iter().cloned().fold(f64::MIN, f64::max) - w.iter().cloned().fold(f64::MAX, f64::min);
+        let span = w.iter().cloned().fold(f64::MIN, f64::max) - w.iter().cloned().fold(f64::MAX, f64::min);
         assert!(mean.abs() < 1e-12, "mean {mean}");
         assert!((span - 1.0).abs() < 1e-3, "span {span}");
         assert_eq!(pressure(0.3, 1.2, 1e5, 5e4, 0.0), 0.0);

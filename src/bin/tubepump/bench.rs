@@ -290,7 +290,9 @@ fn load_average() -> String {
 fn cpu_model() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, m)| m.trim().to_string()))
+        .and_then(|t| {
+            t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, m)| m.trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into())
 }
 
@@ -355,7 +357,9 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
     }
     let with_phases: Vec<&BenchResult> = results.iter().filter(|r| r.phase_ms.len() == tubepump::phases::PHASES.len()).collect();
     if !with_phases.is_empty() {
-        println!("\nWhere a step goes: mean wall time per timed step of each phase (METHOD.md section 6; the fluid step in three)\n");
+        println!(
+            "\nWhere a step goes: mean wall time per timed step of each phase (METHOD.md section 6; the fluid step in three)\n"
+        );
         println!("{}", phase_header());
         for r in with_phases {
             println!("{}", phase_row(r));

@@ -79,9 +79,7 @@ pub fn sig(x: f64) -> String {
 }
 
 fn create(path: &Path, what: &str) -> Result<BufWriter<File>, String> {
-    File::create(path)
-        .map(BufWriter::new)
-        .map_err(|e| format!("cannot create the {what} file {}: {e}", path.display()))
+    File::create(path).map(BufWriter::new).map_err(|e| format!("cannot create the {what} file {}: {e}", path.display()))
 }
 
 pub fn write_state(path: &Path, state: &State, pretty: bool) -> Result<(), String> {
@@ -92,8 +90,7 @@ pub fn write_state(path: &Path, state: &State, pretty: bool) -> Result<(), Strin
 }
 
 fn read_state(path: &Path) -> Result<State, String> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read the state file {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the state file {}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("the state file {} is not a state: {e}", path.display()))
 }
 
