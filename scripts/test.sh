@@ -11,8 +11,11 @@ bash scripts/build_fmu.sh
 cargo test --release --workspace
 # VTK output is the default-off feature `vtk`: its tests run with it
 cargo test --release --features vtk --lib vtk
-# TODO(lead): enable both after the merge and the final `cargo fmt` of the crate
-# cargo fmt --check
-# cargo clippy --all-targets -- -D warnings
+# formatting and lints (rustfmt.toml; the toolchain's rustfmt and clippy components)
+for c in rustfmt clippy; do
+    cargo "${c/rustfmt/fmt}" --version >/dev/null 2>&1 || rustup component add "$c"
+done
+cargo fmt --all --check
+cargo clippy --release --workspace --all-targets -- -D warnings
 bash scripts/setup_venv.sh
 .venv/bin/python -m pytest -q tests/fmu "$@"

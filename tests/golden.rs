@@ -151,7 +151,9 @@ fn check_loop(case: &Value, sim: &Simulation, c: &mut Check) {
         "plane_flux_minus_Q_loop_max_abs: got {got:.6e}, want {wanted:.6e}, abs diff {:.2e} (tol {tol:.1e}; Q_loop {q_scale:.3})",
         (got - wanted).abs()
     );
-    if !((got - wanted).abs() <= tol) {
+    // (a NaN difference is not within: it fails too)
+    let within = (got - wanted).abs() <= tol;
+    if !within {
         c.failures.push(format!("plane_flux_minus_Q_loop_max_abs: got {got:e}, want {wanted:e}"));
     }
 }

@@ -270,7 +270,7 @@ fn check_marks(m: &CycleMarks, stations: usize) -> Result<(), String> {
     if let Some(LoopCycle { last_flow_integral, last_hydraulic_work, max_flow, min_flow, reverse_time, started: _ }) = looped {
         all_finite(
             "loop cycle marks",
-            [*last_flow_integral, *last_hydraulic_work, *max_flow, *min_flow, *reverse_time].into_iter(),
+            [*last_flow_integral, *last_hydraulic_work, *max_flow, *min_flow, *reverse_time],
         )?;
     }
     if last_flux_integral.len() != stations {

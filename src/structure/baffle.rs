@@ -43,7 +43,7 @@ pub fn append(structure: &mut Structure, s: &Scene, b: &BafflePart) -> BaffleGeo
     let count = structure.points.len() - first;
     let x0 = structure.points[first..].to_vec();
     structure.initial.extend_from_slice(&x0);
-    structure.weight.extend(std::iter::repeat(hh * hh).take(count));
+    structure.weight.extend(std::iter::repeat_n(hh * hh, count));
     structure.tethers.push(Tethers {
         name: "baffle".into(),
         stiffness: b.kappa_bf,
