@@ -268,10 +268,7 @@ fn check_marks(m: &CycleMarks, stations: usize) -> Result<(), String> {
     let CycleMarks { last_t, last_flux_integral, last_work, cycle_index: _, looped } = m;
     all_finite("cycle marks", [*last_t, *last_work].into_iter().chain(last_flux_integral.iter().copied()))?;
     if let Some(LoopCycle { last_flow_integral, last_hydraulic_work, max_flow, min_flow, reverse_time, started: _ }) = looped {
-        all_finite(
-            "loop cycle marks",
-            [*last_flow_integral, *last_hydraulic_work, *max_flow, *min_flow, *reverse_time],
-        )?;
+        all_finite("loop cycle marks", [*last_flow_integral, *last_hydraulic_work, *max_flow, *min_flow, *reverse_time])?;
     }
     if last_flux_integral.len() != stations {
         return Err(format!("the state's cycle marks have {} stations, its diagnostics {stations}", last_flux_integral.len()));
