@@ -52,6 +52,32 @@ def test_a_dt_far_below_the_scenes_is_refused_at_initialization_with_the_rule(sl
     assert s.get("substeps") == 1
 
 
+# --- item 1: no scene may abort the host by its size ---
+
+@pytest.mark.parametrize("changes, says", [
+    (dict(Nx=1024, Ny=1024, Nz=4096, Lx=256.0, Ly=256.0, Lz=1024.0), ["scene size", "GiB", "TUBEPUMP_MEMORY_LIMIT_MB"]),
+    (dict(Nz=8192, Lz=2048.0), ["`Nz`", "at most 4096"]),
+    (dict(M1=100000), ["scene key M1", "at most 4096"]),
+    (dict(n_stations=1000000000), ["`n_stations`", "at most 1024"]),
+    (dict(area_subsamples=1000000000), ["scene key area_subsamples", "at most 256"]),
+    (dict(mixing=True, mixing_cells=[1000000, 1000000, 1]), ["scene key mixing_cells"]),
+])
+def test_a_scene_too_large_is_refused_before_anything_is_allocated(slave, core_ready, changes, says):
+    # the process survives (an allocation that fails would abort it), the scene
+    # is refused when it is set (its sizes are checked as it is read) and the
+    # instance goes on with another scene
+    text = custom_scene(slave, **changes)
+    s = slave()
+    s.fmu.setupExperiment(startTime=0.0)
+    msg = expect(s, ERROR, s.fmu.setString, [s.vr["scene"]], [text], says=says)
+    assert len(msg) < 1000
+    s.set(scene="fast", threads=1)
+    s.fmu.enterInitializationMode()
+    s.fmu.exitInitializationMode()
+    s.step(0.004)
+    assert all(finite(x) for x in s.outputs().values())
+
+
 # --- item 3: FMU states are checked on the way in ---
 
 def _state_bytes(s):
