@@ -38,6 +38,9 @@ HEADS = {1.2: [-40.0, -20.0, 0.0, 10.0, 20.0, 40.0, 60.0], 2.45: [-20.0, 0.0, 10
 KAPPA_BF = 4e5
 # half the baffle stiffness, at these heads, for the rigid-wall check
 SOFT_HEADS = [0.0]
+# where kappa_bf/2 moved a point by more than its spread or 5% (1.2 Hz), twice
+# kappa_bf at half the dt (the tethers' stable dt falls like kappa_bf^-1/2)
+STIFF = [(1.2, 0.0, 2 * KAPPA_BF, 0.0005)]
 OUT = ["loop_flow", "cycle_loop_flow", "flux_1", "flux_2", "flux_3", "flux_4", "flux_5",
        "pump_power", "hydraulic_power", "baffle_displacement", "baffle_displacement_min",
        "baffle_displacement_max", "cfl"]
@@ -52,7 +55,7 @@ def window_for(f):
     return max(2.0, 3.0 / f)
 
 
-def curve_task(scene, frequency, dp, kappa_bf, t_end, amplitude=0.64, duty=0.5, fmu=str(common.FMU)):
+def curve_task(scene, frequency, dp, kappa_bf, t_end, amplitude=0.64, duty=0.5, fmu=str(common.FMU), dt=0.0):
     """One point: per-cycle means of the loop's quantities (see the module doc)."""
     from fmpy.fmi1 import FMICallException
 
@@ -60,6 +63,8 @@ def curve_task(scene, frequency, dp, kappa_bf, t_end, amplitude=0.64, duty=0.5, 
     params = {"scene": scene, "threads": 1}
     if kappa_bf != KAPPA_BF:
         params["kappa_bf"] = kappa_bf
+    if dt > 0:
+        params["dt"] = dt
     wall0 = time.perf_counter()
     r = {"scene": scene, "frequency": frequency, "amplitude": amplitude, "duty": duty, "dp": dp,
          "kappa_bf": kappa_bf, "t_end": t_end, "cycles": [], "finished": False}
@@ -117,6 +122,8 @@ def points(scene):
         for dp in SOFT_HEADS:
             pts[key(f, dp, KAPPA_BF / 2)] = dict(scene=scene, frequency=f, dp=dp, kappa_bf=KAPPA_BF / 2,
                                                  t_end=t_end_for(f))
+    for f, dp, kbf, dt in STIFF:
+        pts[key(f, dp, kbf)] = dict(scene=scene, frequency=f, dp=dp, kappa_bf=kbf, t_end=t_end_for(f), dt=dt)
     return pts
 
 
@@ -207,18 +214,25 @@ def report(results, scene, study=STUDY):
         dps = [s["dp"] for s in c]
         qs = [s["Q"] for s in c]
         ax.errorbar(dps, qs, yerr=[s["spread"] / 2 for s in c], marker="o", capsize=3, label=f"f = {f:g} Hz")
-        soft = [s for s in rows if s["f"] == f and s["kappa_bf"] != KAPPA_BF]
+        soft = [s for s in rows if s["f"] == f and s["kappa_bf"] < KAPPA_BF]
+        stiff = [s for s in rows if s["f"] == f and s["kappa_bf"] > KAPPA_BF]
         if soft:
             ax.plot([s["dp"] for s in soft], [s["Q"] for s in soft], "x", color=ax.lines[-1].get_color(), ms=8)
+        if stiff:
+            ax.plot([s["dp"] for s in stiff], [s["Q"] for s in stiff], "+", color=ax.lines[-1].get_color(), ms=10)
         free = next((s for s in c if s["dp"] == 0), None)
         shut = zero_crossing(dps, qs)
         best = best_power(c)
         rigid = []
         for s in soft:
-            stiff = next((x for x in c if x["dp"] == s["dp"]), None)
-            if stiff:
-                d = s["Q"] - stiff["Q"]
-                rigid.append(f"dp {s['dp']:g}: {d:+.3f} ({'within' if abs(d) <= max(stiff['spread'], 0.05 * abs(stiff['Q'])) else 'beyond'} spread/5%)")
+            at = next((x for x in c if x["dp"] == s["dp"]), None)
+            if at:
+                d = s["Q"] - at["Q"]
+                rigid.append(f"kappa_bf/2 at dp {s['dp']:g}: {d:+.3f} ({'within' if abs(d) <= max(at['spread'], 0.05 * abs(at['Q'])) else 'beyond'} spread/5%)")
+        for s in stiff:
+            base = next((x for x in c if x["dp"] == s["dp"]), None)
+            if base:
+                rigid.append(f"2 kappa_bf (dt 0.0005) at dp {s['dp']:g}: {s['Q'] - base['Q']:+.3f}")
         summary.append([f, free["Q"] if free else float("nan"), free["spread"] if free else float("nan"),
                         shut if shut is not None else "beyond the heads run",
                         best[0], best[1], best[2], "; ".join(rigid)])
@@ -226,13 +240,13 @@ def report(results, scene, study=STUDY):
     ax.axvline(0, color="k", lw=0.5)
     ax.set_xlabel("pressure head dp [dyne/cm^2]")
     ax.set_ylabel("cycle-mean loop flow Q_loop [cm^3/s]")
-    ax.set_title(f"{scene}: pump curves, a = 0.64 cm, d = 0.5 (bars: spread over the window; x: kappa_bf/2)", fontsize=9)
+    ax.set_title(f"{scene}: pump curves, a = 0.64 cm, d = 0.5 (bars: spread over the window; x: kappa_bf/2; +: 2 kappa_bf)", fontsize=9)
     ax.legend()
     fig.tight_layout()
     fig.savefig(out / "pump_curve.png", dpi=130)
     sheader = ["f [Hz]", "free flow [cm3/s]", "its spread", "shut-off head [dyne/cm2]",
                "largest hydraulic power on the curve [erg/s]", "at dp [dyne/cm2]", "efficiency there (hydraulic / pumping power)",
-               "Q at kappa_bf/2 minus Q at kappa_bf [cm3/s]"]
+               "Q at kappa_bf/2 (and 2 kappa_bf) minus Q at kappa_bf [cm3/s]"]
     md = ["Curve summary (kappa_bf = 4e5):", "", common.md_table(sheader, summary), "",
           "Every point:", "", common.md_table(header, table)]
     (out / "pump_curve.md").write_text("\n".join(md) + "\n")
