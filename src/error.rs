@@ -11,7 +11,8 @@ pub enum Error {
         value: String,
         allowed: String,
     },
-    /// A key that no scene has.
+    /// A key that no scene has, or one of a part this scene lacks; `known`
+    /// says which (the parts, or the keys there are).
     UnknownKey {
         key: String,
         known: String,
@@ -45,7 +46,7 @@ impl fmt::Display for Error {
                 write!(f, "invalid value {value} for `{key}`: allowed {allowed}")
             }
             Error::UnknownKey { key, known } => {
-                write!(f, "unknown scene key `{key}`; known keys: {known}")
+                write!(f, "scene key `{key}` refused: {known}")
             }
             Error::Parse(m) => write!(f, "could not read: {m}"),
             Error::Unstable { what, value, limit, t, step, dt } => write!(

@@ -719,7 +719,10 @@ impl Scene {
             let (key, value) = (key.as_ref(), value.as_ref());
             let key = Scene::canonical_key(key);
             if !known.iter().any(|k| k == key) {
-                return Err(Error::UnknownKey { key: key.to_string(), known: known.join(", ") });
+                return Err(Error::UnknownKey {
+                    key: key.to_string(),
+                    known: format!("no scene has it; known keys: {}", known.join(", ")),
+                });
             }
             let v: Value = serde_json::from_str(value).unwrap_or_else(|_| Value::String(value.to_string()));
             // switching a part off drops its keys with it
