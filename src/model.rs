@@ -378,6 +378,7 @@ impl TubePump {
             let sim = Simulation::new(scene.clone()).map_err(|e| {
                 ModelError::error(format!("cannot build the simulation of scene {}: {}", short(&scene.name), describe(&e)))
             })?;
+            let (f, a, d) = scene.forcing();
             log.event(&format!(
                 "scene {}: grid {} x {} x {}, h = {} cm, dt = {} s, f = {} Hz, a = {} cm, d = {}",
                 short(&scene.name),
@@ -386,13 +387,13 @@ impl TubePump {
                 scene.nz,
                 num(scene.spacing()),
                 num(scene.dt),
-                num(scene.forcing().0),
-                num(scene.forcing().1),
-                num(scene.forcing().2)
+                num(f),
+                num(a),
+                num(d)
             ));
             // Inputs left to the scene now read the scene's values.
             let v = &mut self.settings.values;
-            (v.frequency, v.amplitude, v.duty) = scene.forcing();
+            (v.frequency, v.amplitude, v.duty) = (f, a, d);
             v.pressure_head = scene.pressure_head();
             self.time = self.start_time;
             self.last = LastStep::default();
