@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's Fig. 2 check (METHOD.md section 8): the circle scene, both schemes,
+# The paper's Fig. 2 check (docs/method.md 8): the circle scene, both schemes,
 # dt = 1e-4, 2 s; writes docs/validation/circle_<scheme>.csv and the plot
 # docs/validation/circle_area.png (docs/validation.md shows them).
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# METHOD.md section 3 leaves open how much of the box-mean drift of u_z is the
+# docs/method.md 3 leaves open how much of the box-mean drift of u_z is the
 # upwind term (numerical) and how much the net tether force (physical). This runs
 # `fast` at 4 Hz for 20 s with both advection options and splits the fluid's
 # momentum change into the two sources (docs/drift.md shows the result).

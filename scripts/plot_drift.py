@@ -1,4 +1,4 @@
-"""Momentum budget of the fluid on `fast`: what moves the whole box (METHOD.md 3)."""
+"""Momentum budget of the fluid on `fast`: what moves the whole box (docs/method.md 3)."""
 import csv
 import sys
 from pathlib import Path

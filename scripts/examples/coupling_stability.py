@@ -1,4 +1,4 @@
-"""Coupling stability of TubePump (fast_loop) + Windkessel (issue 11, item 4):
+"""Coupling stability of TubePump (fast_loop) + Windkessel (docs/coupling.md):
 explicit (Jacobi) exchange at several communication steps H per bed (C, R),
 beside the lumped estimate of coupling_theory.py (L_eff and R_p from
 docs/coupling/step_response.json and the fast_loop pump curve of

@@ -1,4 +1,4 @@
-"""A bypass-graft-style study (issue 11, item 5): TubePump (fast_loop) as a graft
+"""A bypass-graft-style study (docs/coupling/graft.md): TubePump (fast_loop) as a graft
 from a pulsatile source (a synthetic aortic waveform at 72 beats/min, scaled to
 the pump's range) into a Windkessel bed (C, R to venous pressure 0), at several
 pump frequencies and with the pump off (f = 0: the tube as a passive conduit).

@@ -1,5 +1,5 @@
 """The coupled operating point against the pump curve and the bed's line dp = R Q
-(issue 11, item 3). On one scene (default fast_loop): the pump alone at a few
+(docs/coupling.md). On one scene (default fast_loop): the pump alone at a few
 fixed heads (its curve, cycle means over the window), then TubePump + Windkessel
 in the fmpy master and in libcosim (Jacobi, step H). Writes
 docs/coupling/operating_point.json and prints the table of docs/coupling.md.

@@ -1,5 +1,5 @@
 """The loop's effective inertance L_eff and resistance R_p from the response of
-Q_loop to a head step (issue 11, item 4). The pump runs at dp = 0 to t0; its FMU
+Q_loop to a head step (docs/coupling.md). The pump runs at dp = 0 to t0; its FMU
 state is saved; it runs on to t0 + T at dp = 0 (the control) and again from the
 saved state with dp = step (the same forcing, so the difference is the response
 alone, the pulsation cancels). With the lumped model L dQ/dt = -R_p (Q - Q_curve(0)) - dp:

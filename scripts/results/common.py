@@ -1,4 +1,4 @@
-"""Shared machinery of the result studies (issue 5).
+"""Shared machinery of the result studies (docs/results.md).
 
 * `run_point(...)`: one FMU instance (fmpy FMU2Slave, threads=1), parameters set
   before initialisation, inputs (constant or a function of t) set before every
@@ -172,7 +172,7 @@ def run_point(params: dict, t_end: float, comm_step: float = 0.05, inputs=None,
     inputs: None, a dict of constant inputs, or a function t -> dict, applied
       before each communication step that starts at t.
     After every communication step the outputs in INTEGRATE are integrated in
-    time (right-endpoint rule, as METHOD.md 6 integrates Q: with comm_step = dt
+    time (right-endpoint rule, as docs/method.md 6 integrates Q: with comm_step = dt
     this is the FMU's own rule). keep: output names kept as time series
     (default all), every n-th communication point (and the last), and every
     point of the last dense_tail seconds.

@@ -1,4 +1,4 @@
-"""Pump curves (issue 11, item 1; METHOD.md 9): the cycle-mean loop flow
+"""Pump curves (docs/method.md 9; docs/results.md section 10): the cycle-mean loop flow
 Q_loop against the pressure head dp at fixed (f, a, d), through the FMU, on Dask.
 
     .venv/bin/python scripts/results/s10_pump_curve.py [--scene paper_loop] [--workers 2]

@@ -80,7 +80,7 @@ def main():
     fig.tight_layout(); fig.savefig(C.RESULTS / "circle.png", dpi=110)
     C.write_csv(C.RESULTS / "circle.csv", ["scheme", "dt_s", "t_s", "area_change"], csv_rows)
     md = C.md_table(["scheme", "dt [s]", "area change at 2 s [%]", "paper (Fig. 2)",
-                     "independent implementation (METHOD.md 8)", "wall [s]"], rows, "{:.3g}")
+                     "independent implementation (docs/method.md 8)", "wall [s]"], rows, "{:.3g}")
     (C.RESULTS / "circle.md").write_text(md)
     print(md)
 

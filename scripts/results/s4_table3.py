@@ -1,6 +1,6 @@
 """Study 4 (paper part) - Table 3 on the `paper` scene (32x32x256, dt = 0.001 s):
 the six frequencies 1.2, 2.45, 3.25, 4, 6.4, 7.1 Hz at a = 0.64, d = 0.5, with
-both advection options of METHOD.md 3 (`upwind`, the paper's, and
+both advection options of docs/method.md 3 (`upwind`, the paper's, and
 `upwind_momentum_conserving`).
 
     .venv/bin/python scripts/results/s4_table3.py [--targets 5,10,15,20] [--scheduler ADDR]

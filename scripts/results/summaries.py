@@ -91,7 +91,7 @@ def paper50():
     d = paper50_data()
     walls = ", ".join(f"{w:.1f}" for w in d["walls"])
     md = (f"**One run to the paper's 50 s** (4 Hz, `upwind`, the default `paper` scene, two threads; "
-          f"taken as the performance check of issue 4: {walls} s of wall time in {len(d['walls'])} runs, "
+          f"taken as the performance check of docs/performance.md: {walls} s of wall time in {len(d['walls'])} runs, "
           f"the same numbers; docs/results/perf/paper50_run*.log):\n\n    {PAPER50_CMD}\n\n")
     md += "| t [s] | f_ave z=20 | last cycle z=20 | station spread | mean u_z [cm/s] |\n|---|---|---|---|---|\n"
     table = []
