@@ -216,8 +216,9 @@ def main():
     scene = json.loads(scene_path.read_text())
     meta = out / "run.json"
     if not meta.exists():
+        init_t = json.load(open(a.init_state))["t"] if a.init_state else 0.0
         meta.write_text(json.dumps(dict(scene=a.scene, sets=a.sets, refine=a.refine, chunk=a.chunk,
-                                        every=a.every, threads=a.threads, init_state=a.init_state,
+                                        every=a.every, threads=a.threads, init_state=a.init_state, init_t=init_t,
                                         command=" ".join(sys.argv)), indent=1) + "\n")
     status_path = out / "status.json"
     status = json.loads(status_path.read_text()) if status_path.exists() else dict(chunks=[])
