@@ -216,9 +216,15 @@ def main():
     scene = json.loads(scene_path.read_text())
     meta = out / "run.json"
     if not meta.exists():
-        init_t = json.load(open(a.init_state))["t"] if a.init_state else 0.0
+        init_t, init_integral = 0.0, None
+        if a.init_state:  # where the record starts: the warm start's time and flux integrals
+            d0 = json.load(open(a.init_state))
+            init_t = d0["t"]
+            init_integral = dict(stations=d0["diagnostics"]["flux_integral"],
+                                 loop=(d0["diagnostics"].get("looped") or {}).get("flow_integral"))
         meta.write_text(json.dumps(dict(scene=a.scene, sets=a.sets, refine=a.refine, chunk=a.chunk,
                                         every=a.every, threads=a.threads, init_state=a.init_state, init_t=init_t,
+                                        init_integral=init_integral,
                                         command=" ".join(sys.argv)), indent=1) + "\n")
     status_path = out / "status.json"
     status = json.loads(status_path.read_text()) if status_path.exists() else dict(chunks=[])

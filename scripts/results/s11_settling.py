@@ -29,11 +29,34 @@ def load_run(folder: pathlib.Path):
     head = [h.split(" [")[0] for h in rows[0]]
     data = np.array([[float(x) for x in r] for r in rows[1:] if len(r) == len(head)])
     run = {h: data[:, i] for i, h in enumerate(head)}
-    cyc = _table(folder / "cycles.csv")
+    cyc = cycles_from_run(run)
     geo = _table(folder / "geometry.csv")
     status = json.loads((folder / "status.json").read_text())
     scene = json.loads((folder / "scene.json").read_text())
     return run, cyc, geo, status, scene
+
+
+def cycles_from_run(run):
+    """Per forcing cycle, from the rows (every few steps): means, extremes, the exact cycle mean flows."""
+    c = np.floor(run["phase"] + 1e-9).astype(int)
+    starts = np.flatnonzero(np.diff(c)) + 1  # first row of each new cycle
+    out = {k: [] for k in ("t_end", "wall_disp_max", "wall_disp_min", "volume_mean", "mean_uz", "cycle_work_end",
+                           "cycle_loop_flow_end", "baffle_force_z_mean", "baffle_dz_mean", "cycle_mean_flux_z20_end",
+                           "wall_force_z_mean")}
+    for a, b in zip(starts[:-1], starts[1:]):
+        sl = slice(a, b + 1)  # the row at b carries the finished cycle's cycle_* values
+        out["t_end"].append(run["t"][b])
+        out["wall_disp_max"].append(run["wall_displacement"][sl].max())
+        out["wall_disp_min"].append(run["wall_displacement"][sl].min())
+        out["volume_mean"].append(run["volume"][sl].mean())
+        out["mean_uz"].append(run["mean_uz"][sl].mean())
+        out["wall_force_z_mean"].append(run["wall_force_z"][sl].mean())
+        out["cycle_work_end"].append(run["cycle_work"][b])
+        for k, src in (("cycle_loop_flow_end", "cycle_loop_flow"), ("cycle_mean_flux_z20_end", "cycle_mean_flux_z20")):
+            out[k].append(run[src][b] if src in run else np.nan)
+        for k, src in (("baffle_force_z_mean", "baffle_force_z"), ("baffle_dz_mean", "baffle_dz_mean")):
+            out[k].append(run[src][sl].mean() if src in run else np.nan)
+    return {k: np.array(v) for k, v in out.items()}
 
 
 def _table(path):
@@ -50,14 +73,14 @@ def integral_at(t, q, tt):
     return t[max(i, 0)], q[max(i, 0)]
 
 
-def window_means(t, integral, width):
-    """Mean flow over consecutive windows [k w, (k+1) w) from the exact integral."""
+def window_means(t, integral, width, t0=0.0, i0=0.0):
+    """Mean flow over consecutive windows [t0 + k w, t0 + (k+1) w) from the exact integral (i0 at t0)."""
     out = []
     k = 0
-    while (k + 1) * width <= t[-1] + 1e-9:
-        ta, qa = (0.0, 0.0) if k == 0 else integral_at(t, integral, k * width)
-        tb, qb = integral_at(t, integral, (k + 1) * width)
-        out.append((k * width, (k + 1) * width, (qb - qa) / (tb - ta)))
+    while t0 + (k + 1) * width <= t[-1] + 1e-9:
+        ta, qa = (t0, i0) if k == 0 else integral_at(t, integral, t0 + k * width)
+        tb, qb = integral_at(t, integral, t0 + (k + 1) * width)
+        out.append((t0 + k * width, t0 + (k + 1) * width, (qb - qa) / (tb - ta)))
         k += 1
     return out
 
@@ -77,7 +100,13 @@ def settling(folder: pathlib.Path, width=10.0):
     t = run["t"]
     loop = "loop_flow_integral" in run
     flux_key = "loop_flow_integral" if loop else "flux_integral_z20"
-    wins = window_means(t, run[flux_key], width)
+    meta = json.loads((folder / "run.json").read_text())
+    t0 = meta.get("init_t", 0.0)
+    i0 = 0.0
+    if t0 > 0:  # a warm start: the integral at t0 from its state
+        ii = meta["init_integral"]
+        i0 = ii["loop"] if loop else ii["stations"][-1]
+    wins = window_means(t, run[flux_key], width, t0, i0)
     amp = cyc["wall_disp_max"] - cyc["wall_disp_min"]
     cyc = dict(cyc, wall_disp_amplitude=amp)
     rows = []
@@ -86,7 +115,7 @@ def settling(folder: pathlib.Path, width=10.0):
              cycle_window(cyc, "wall_disp_max", a, b), cycle_window(cyc, "wall_disp_amplitude", a, b),
              cycle_window(cyc, "volume_mean", a, b), cycle_window(cyc, "cycle_work_end", a, b)]
         if loop:
-            r += [cycle_window(cyc, "baffle_force_z_end", a, b)]
+            r += [cycle_window(cyc, "baffle_force_z_mean", a, b)]
         mg = (geo["t"] > a + 1e-9) & (geo["t"] <= b + 1e-9) if geo else None
         r += [float(np.mean(geo["tube_axial_shift"][mg])) if geo and mg.any() else float("nan"),
               float(np.mean(geo["tube_length"][mg])) if geo and mg.any() else float("nan")]
