@@ -52,6 +52,7 @@ def parse():
     ap.add_argument("--copy-bin", action="store_true", help="copy target/release/tubepump to --bin first")
     ap.add_argument("--init-state", help="a saved state (same scene) to start from instead of rest")
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--pack", action="store_true", help="only write the last state into the record (resume elsewhere)")
     ap.add_argument("--keep-states", type=float, default=10.0,
                     help="keep the state of every chunk ending at a multiple of this time (s)")
     return ap.parse_args()
@@ -180,6 +181,32 @@ def cycle_rows(rows, header):
     return out
 
 
+def pack(out, scratch):
+    """Keep the last state in the committed record (gzip), so another machine resumes the run."""
+    last = scratch / "state_last.json"
+    with open(last, "rb") as src, gzip.open(out / "resume_state.json.gz.tmp", "wb", compresslevel=9) as dst:
+        shutil.copyfileobj(src, dst)
+    os.replace(out / "resume_state.json.gz.tmp", out / "resume_state.json.gz")
+    tail = scratch / "tail.csv"
+    if tail.exists():
+        shutil.copy2(tail, out / "resume_tail.csv")
+    print(f"{out.name}: packed the state at t = {json.load(open(last))['t']:g} s", flush=True)
+
+
+def unpack(out, scratch, t_done):
+    """Resume from the packed state of another machine (it must be the last chunk's)."""
+    packed = out / "resume_state.json.gz"
+    if not packed.exists():
+        sys.exit(f"{out.name}: no state to resume from (scratch/ is empty and there is no resume_state.json.gz)")
+    with gzip.open(packed, "rb") as src, open(scratch / "state_last.json", "wb") as dst:
+        shutil.copyfileobj(src, dst)
+    t = json.load(open(scratch / "state_last.json"))["t"]
+    if abs(t - t_done) > 1e-6:
+        sys.exit(f"{out.name}: the packed state is at t = {t:g} s, the record at {t_done:g} s")
+    if (out / "resume_tail.csv").exists():
+        shutil.copy2(out / "resume_tail.csv", scratch / "tail.csv")
+
+
 def append_csv(path, rows, fields=None):
     new = not path.exists()
     if not rows:
@@ -231,6 +258,11 @@ def main():
     t_done = status["chunks"][-1]["t_end"] if status["chunks"] else 0.0
     if t_done == 0.0 and a.init_state:
         t_done = json.load(open(a.init_state))["t"]
+    if a.pack:
+        pack(out, scratch)
+        return
+    if status["chunks"] and not (scratch / "state_last.json").exists():
+        unpack(out, scratch, t_done)
     settle = None
     if a.settle:
         sig, w, tol = a.settle.split(":")
