@@ -241,6 +241,10 @@ def main():
         txt = subprocess.run([str(binary), "scene", a.scene] + sets, check=True, capture_output=True, text=True).stdout
         scene_path.write_text(txt)
     scene = json.loads(scene_path.read_text())
+    steps = a.chunk / scene["dt"]
+    if abs(steps - round(steps)) > 1e-9 * steps:
+        # the CLI would then take shorter equal steps, and the record would not be the scene's run
+        sys.exit(f"--chunk {a.chunk:g} s is not a whole number of the scene's steps (dt = {scene['dt']:g} s)")
     meta = out / "run.json"
     if not meta.exists():
         init_t, init_integral = 0.0, None
