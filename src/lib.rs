@@ -10,6 +10,7 @@ pub mod delta;
 pub mod diagnostics;
 pub mod error;
 pub mod fluid;
+pub mod forcing;
 /// The generic FMI layer (the crate `fmi2-layer`, `crates/fmi2-layer`) with
 /// TubePump's exported symbols (`fmi::export`, emitted here by `export_fmi2!`).
 pub mod fmi {
@@ -32,6 +33,7 @@ pub mod vtk;
 
 pub use diagnostics::Diagnostics;
 pub use error::Error;
+pub use forcing::Forcing;
 pub use scene::Scene;
 pub use simulation::Simulation;
 pub use state::State;

@@ -12,7 +12,7 @@ use crate::phases::{Laps, PhaseTimes};
 use crate::pumping::Pumping;
 use crate::scene::Scene;
 use crate::structure::{baffle, circle, tube, BaffleGeometry, Structure, TubeGeometry};
-use crate::{Diagnostics, Error, State};
+use crate::{Diagnostics, Error, Forcing, State};
 
 /// With `threads = 0`, 3-D grids with fewer nodes than this run on one thread.
 pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
@@ -21,6 +21,9 @@ pub const AUTO_THREADS_MIN_NODES: usize = 1 << 17;
 pub const STATE_VERSION: u32 = 2;
 
 pub struct Simulation {
+    /// The scene the simulation was built from, as it was: the forcing and the
+    /// head in use are `forcing` and `pressure_head` (they start as the scene's
+    /// and change with `set_forcing`, `set_pressure_head` and `restore_state`).
     scene: Scene,
     grid: Grid,
     solver: FluidSolver,
@@ -42,9 +45,7 @@ pub struct Simulation {
     tracer_stencils: Vec<Stencil>,
     velocity_at_tracers: Vec<[f64; 3]>,
     // forcing and clocks
-    frequency: f64,
-    amplitude: f64,
-    duty: f64,
+    forcing: Forcing,
     /// the load's pressure head, dyne/cm^2 (0 without a baffle)
     pressure_head: f64,
     phase: f64,
@@ -147,16 +148,13 @@ impl Simulation {
         };
         let ntracers = tracers.len();
         let solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection, threads);
-        let (frequency, amplitude, duty) = scene.forcing();
         let spreader = Spreader::new(&grid, np, threads);
         Ok(Simulation {
             threads,
             spreader,
             transform_sink: None,
             phase_times: PhaseTimes::default(),
-            frequency,
-            amplitude,
-            duty,
+            forcing: scene.forcing(),
             pressure_head: scene.pressure_head(),
             phase: 0.0,
             grid,
@@ -234,7 +232,7 @@ impl Simulation {
         // (1) targets Z^n from the phase at t_n
         if let (Some(p), Some(t)) = (&self.pumping, self.structure.tethers.first_mut()) {
             // the tube's family is the first (tube::build makes it)
-            p.update_targets(self.phase, self.amplitude, self.duty, t);
+            p.update_targets(self.phase, self.forcing.amplitude, self.forcing.duty, t);
         }
         // (2) forces F^n from X^n, and the delta stencils at X^n: both only read
         // the points, so with threads the two run side by side
@@ -283,7 +281,7 @@ impl Simulation {
         }
         laps.lap(&mut self.phase_times, 5);
         // (6) phase and time, then the diagnostics from u^{n+1}
-        self.phase += self.frequency * dt;
+        self.phase += self.forcing.frequency * dt;
         self.diag.t += dt;
         self.diag.step += 1;
         self.diag.dt = dt;
@@ -300,8 +298,8 @@ impl Simulation {
             pumping: self.pumping.as_ref(),
             tracers: &self.tracers,
             phase: self.phase,
-            amplitude: self.amplitude,
-            duty: self.duty,
+            amplitude: self.forcing.amplitude,
+            duty: self.forcing.duty,
             pressure_head: self.pressure_head,
         };
         let measured = self.measures.after_step(&mut self.diag, &view, dt, stats);
@@ -328,20 +326,21 @@ impl Simulation {
         &self.diag
     }
 
-    /// The current forcing (frequency Hz, amplitude cm, duty).
-    pub fn forcing(&self) -> (f64, f64, f64) {
-        (self.frequency, self.amplitude, self.duty)
+    /// The forcing in use.
+    pub fn forcing(&self) -> Forcing {
+        self.forcing
     }
 
-    /// Changes frequency (Hz), amplitude (cm) and duty between steps; the phase
-    /// is integrated, so the target does not jump. Refused values change nothing.
-    pub fn set_forcing(&mut self, frequency: f64, amplitude: f64, duty: f64) -> Result<(), Error> {
-        self.scene.check_forcing(frequency, amplitude, duty)?;
-        // the scene in use says the forcing in use
-        self.scene.put_forcing(frequency, amplitude, duty);
-        self.frequency = frequency;
-        self.amplitude = amplitude;
-        self.duty = duty;
+    /// Checks a forcing for this simulation's tube without applying it.
+    pub fn check_forcing(&self, f: Forcing) -> Result<(), Error> {
+        self.scene.check_forcing(f)
+    }
+
+    /// Changes the forcing between steps; the phase is integrated, so the target
+    /// does not jump. Refused values change nothing.
+    pub fn set_forcing(&mut self, f: Forcing) -> Result<(), Error> {
+        self.check_forcing(f)?;
+        self.forcing = f;
         Ok(())
     }
 
@@ -350,10 +349,15 @@ impl Simulation {
         self.pressure_head
     }
 
-    /// Changes the pressure head between steps; a nonzero head needs the
-    /// baffle. Refused values change nothing.
+    /// Checks a pressure head for this simulation (a nonzero head needs the
+    /// baffle) without applying it.
+    pub fn check_pressure_head(&self, dp: f64) -> Result<(), Error> {
+        self.scene.check_pressure_head(dp)
+    }
+
+    /// Changes the pressure head between steps. Refused values change nothing.
     pub fn set_pressure_head(&mut self, dp: f64) -> Result<(), Error> {
-        self.scene.check_pressure_head(dp)?;
+        self.check_pressure_head(dp)?;
         self.pressure_head = dp;
         Ok(())
     }
@@ -373,9 +377,9 @@ impl Simulation {
             t: self.diag.t,
             step: self.diag.step,
             phase: self.phase,
-            frequency: self.frequency,
-            amplitude: self.amplitude,
-            duty: self.duty,
+            frequency: self.forcing.frequency,
+            amplitude: self.forcing.amplitude,
+            duty: self.forcing.duty,
             parts: self.scene.parts.names().iter().map(|n| n.to_string()).collect(),
             pressure_head: self.pressure_head,
             u: self.u.clone(),
@@ -395,7 +399,7 @@ impl Simulation {
         s.t = self.diag.t;
         s.step = self.diag.step;
         s.phase = self.phase;
-        (s.frequency, s.amplitude, s.duty) = (self.frequency, self.amplitude, self.duty);
+        (s.frequency, s.amplitude, s.duty) = (self.forcing.frequency, self.forcing.amplitude, self.forcing.duty);
         s.pressure_head = self.pressure_head;
         if s.parts.len() != self.scene.parts.names().len() {
             s.parts = self.scene.parts.names().iter().map(|n| n.to_string()).collect();
@@ -441,8 +445,8 @@ impl Simulation {
         if s.diagnostics.looped.is_some() != self.baffle.is_some() || s.cycle_marks.looped.is_some() != self.baffle.is_some() {
             return Err(Error::StateMismatch("the loop's diagnostics do not fit this simulation's baffle".into()));
         }
-        self.scene.check_forcing(s.frequency, s.amplitude, s.duty)?;
-        self.scene.check_pressure_head(s.pressure_head)?;
+        self.check_forcing(s.forcing())?;
+        self.check_pressure_head(s.pressure_head)?;
         if !(s.t.is_finite() && s.phase.is_finite()) {
             return Err(Error::StateMismatch(format!("time {} or phase {} not finite", s.t, s.phase)));
         }
@@ -452,9 +456,7 @@ impl Simulation {
         self.structure.points.copy_from_slice(&s.points);
         self.tracers.copy_from_slice(&s.tracers);
         self.phase = s.phase;
-        self.frequency = s.frequency;
-        self.amplitude = s.amplitude;
-        self.duty = s.duty;
+        self.forcing = s.forcing();
         self.pressure_head = s.pressure_head;
         self.diag.clone_from(&s.diagnostics);
         self.measures.marks.clone_from(&s.cycle_marks);
@@ -502,12 +504,19 @@ impl Simulation {
     }
 }
 
+/// How many equal substeps no longer than `max_dt` cover `span` > 0, at least 1:
+/// the one count of substeps (the run, the CLI and fmi2DoStep take it). A float,
+/// since the count of a long span need not fit a u64.
+pub fn substep_count(span: f64, max_dt: f64) -> f64 {
+    // 1e-9: a span that is a multiple of max_dt up to rounding takes that many steps
+    ((span / max_dt) - 1e-9).ceil().max(1.0)
+}
+
 /// Equal substeps no longer than `max_dt` covering `span`: (count, dt).
 pub fn substeps(span: f64, max_dt: f64) -> (u64, f64) {
     if span <= 0.0 {
         return (0, max_dt);
     }
-    // 1e-9: a span that is a multiple of max_dt up to rounding takes that many steps
-    let n = ((span / max_dt) - 1e-9).ceil().max(1.0) as u64;
+    let n = substep_count(span, max_dt) as u64;
     (n, span / n as f64)
 }

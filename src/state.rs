@@ -36,6 +36,11 @@ pub struct State {
 }
 
 impl State {
+    /// The forcing in use when the state was saved.
+    pub fn forcing(&self) -> crate::Forcing {
+        crate::Forcing::new(self.frequency, self.amplitude, self.duty)
+    }
+
     /// Compact binary form (postcard: f64 as 8 bytes, lengths as varints).
     pub fn to_bytes(&self) -> Vec<u8> {
         postcard::to_stdvec(self).expect("a state always serialises")

@@ -49,7 +49,7 @@ fn scene_list_names_the_builtins_and_set_changes_the_printed_scene() {
     let out = tubepump(&["scene", "fast", "--set", "frequency=2.5", "--set", "dt=0.002"]);
     ok(&out);
     let s = Scene::from_json(&text(&out.stdout)).unwrap();
-    assert_eq!((s.forcing().0, s.dt), (2.5, 0.002));
+    assert_eq!((s.forcing().frequency, s.dt), (2.5, 0.002));
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Properties of whole runs: volume conservation of the two schemes, a pumped
 //! run, the stability guard, state save/restore.
 
-use tubepump::{Error, Scene, Simulation, State};
+use tubepump::{Error, Forcing, Scene, Simulation, State};
 
 fn sim(scene: Scene) -> Simulation {
     Simulation::new(Scene { threads: 1, ..scene }).unwrap()
@@ -105,12 +105,14 @@ fn a_refused_forcing_changes_nothing() {
     for (f, a, d, key) in
         [(f64::NAN, 0.64, 0.5, "`f`"), (4.0, 0.9, 0.5, "`a`"), (4.0, 0.64, 0.0, "`d`"), (-1.0, 0.64, 0.5, "`f`")]
     {
-        let msg = c.set_forcing(f, a, d).unwrap_err().to_string();
+        let msg = c.set_forcing(Forcing::new(f, a, d)).unwrap_err().to_string();
         assert!(msg.contains(key), "{msg}");
-        assert_eq!(c.forcing(), (4.0, 0.64, 0.5));
+        assert_eq!(c.forcing(), Forcing::new(4.0, 0.64, 0.5));
     }
-    c.set_forcing(2.0, 0.32, 1.0).unwrap();
-    assert_eq!(c.forcing(), (2.0, 0.32, 1.0));
+    c.set_forcing(Forcing::new(2.0, 0.32, 1.0)).unwrap();
+    assert_eq!(c.forcing(), Forcing::new(2.0, 0.32, 1.0));
+    // the forcing in use is the simulation's; its scene stays the one it was built from
+    assert_eq!(c.scene(), &Scene { threads: 1, ..Scene::fast() });
 }
 
 fn assert_same(a: &Simulation, b: &Simulation) {
@@ -133,7 +135,7 @@ fn continuing_from_a_restored_state_is_bit_identical() {
     let mut into = sim(scene.clone()).save_state();
     a.save_state_into(&mut into);
     assert_eq!(into, saved);
-    a.set_forcing(3.0, 0.5, 0.4).unwrap();
+    a.set_forcing(Forcing::new(3.0, 0.5, 0.4)).unwrap();
     run(&mut a, 30);
     for (how, state) in [
         ("in memory", saved.clone()),
@@ -144,7 +146,7 @@ fn continuing_from_a_restored_state_is_bit_identical() {
         let mut b = sim(scene.clone());
         run(&mut b, 3); // some other history, overwritten by the restore
         b.restore_state(&state).unwrap();
-        b.set_forcing(3.0, 0.5, 0.4).unwrap();
+        b.set_forcing(Forcing::new(3.0, 0.5, 0.4)).unwrap();
         run(&mut b, 30);
         assert_same(&a, &b);
     }

@@ -259,7 +259,7 @@ mod tests {
         let s = load_scene("fast", &c).unwrap();
         let p = Scene::paper();
         let (t, tp) = (s.tube().unwrap(), p.tube().unwrap());
-        assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.forcing().0), (p.nx, p.ny, p.nz, tp.m1, tp.m2, 2.0));
+        assert_eq!((s.nx, s.ny, s.nz, t.m1, t.m2, s.forcing().frequency), (p.nx, p.ny, p.nz, tp.m1, tp.m2, 2.0));
         // dt by the bending law when finer (docs/decisions.md)
         assert!((s.dt - 0.004 / 2f64.powf(2.5)).abs() < 1e-15, "{}", s.dt);
         assert!(load_scene("fast", &Changes { refine: Some(0.0), ..c.clone() }).unwrap_err().contains("--refine"));

@@ -1,13 +1,16 @@
 //! The checks an FMU state passes on the way in (fmi2DeSerializeFMUstate and
-//! fmi2SetFMUstate; issue 9, item 3). A state may come from a file, another
+//! fmi2SetFMUstate). A state may come from a file, another
 //! process or another build: it gets every check that fmi2Set* and the scene make,
 //! and the ones that keep the next step from panicking or stepping on NaN. A state
 //! that fails any of them is refused before anything of the instance changes.
 
 use std::path::Path;
 
-use super::{check_setting, effective_scene, num, short, RunSnapshot, Settings, Snapshot, Values, Var};
+use super::settings::{check_inputs, check_setting, describe, effective_scene, Settings};
+use super::snapshot::{RunSnapshot, Snapshot};
+use super::table::{Values, Var};
 use crate::diagnostics::{CycleMarks, LoopCycle, LoopDiagnostics};
+use crate::fmi::text::{num, short};
 use crate::fmi::{Phase, Value};
 use crate::{Diagnostics, Scene, State};
 
@@ -95,8 +98,8 @@ fn check_run(s: &Snapshot, rs: &RunSnapshot, resources: Option<&Path>) -> Result
             short(&rs.built_from.values.scene)
         ));
     }
-    let [f, a, d] = s.settings.forcing();
-    scene.check_forcing(f, a, d).map_err(|e| format!("the state's inputs: {}", super::describe(&e)))?;
+    check_inputs(&scene, s.settings.forcing(), s.settings.values.pressure_head)
+        .map_err(|e| format!("the state's inputs: {}", describe(&e)))?;
     check_state(&rs.state, &scene, s)?;
     Ok(scene)
 }
@@ -122,9 +125,8 @@ fn check_state(st: &State, scene: &Scene, s: &Snapshot) -> Result<(), String> {
     for (what, x) in [("simulation time", st.t), ("phase", st.phase)] {
         finite(what, x)?;
     }
-    scene
-        .check_forcing(st.frequency, st.amplitude, st.duty)
-        .map_err(|e| format!("the state's forcing in use: {}", super::describe(&e)))?;
+    check_inputs(scene, st.forcing(), st.pressure_head)
+        .map_err(|e| format!("the state's forcing and head in use: {}", describe(&e)))?;
     check_diagnostics(&st.diagnostics)?;
     check_marks(&st.cycle_marks, st.diagnostics.flux.len())?;
     if st.t != st.diagnostics.t {

@@ -16,13 +16,16 @@
 
 mod limits;
 mod parts;
+mod source;
 
 pub use limits::{estimate_memory_bytes, memory_limit_bytes, Limits, MEMORY_LIMIT_ENV};
 pub use parts::{
     BafflePart, BendingRest, CirclePart, LoadPart, MixingPart, PumpingKind, PumpingPart, TubePart, KAPPA_BF_DEFAULT,
 };
+pub use source::SceneSource;
 
 use crate::error::Error;
+use crate::forcing::Forcing;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
@@ -480,19 +483,20 @@ impl Scene {
         }
     }
 
-    /// The forcing (Hz, cm, duty); a scene without pumping has none (0, 0, 1).
-    pub fn forcing(&self) -> (f64, f64, f64) {
+    /// The forcing the scene starts with; a scene without pumping has none
+    /// ([`Forcing::NONE`]).
+    pub fn forcing(&self) -> Forcing {
         match self.pumping() {
-            Some(p) => (p.frequency, p.amplitude, p.duty),
-            None => (0.0, 0.0, 1.0),
+            Some(p) => Forcing::new(p.frequency, p.amplitude, p.duty),
+            None => Forcing::NONE,
         }
     }
 
     /// Sets the forcing of the pumping part (if there is one), unchecked: see
     /// [`Scene::check_forcing`].
-    pub fn put_forcing(&mut self, frequency: f64, amplitude: f64, duty: f64) {
+    pub fn put_forcing(&mut self, f: Forcing) {
         if let Some(p) = self.parts.pumping.as_mut() {
-            (p.frequency, p.amplitude, p.duty) = (frequency, amplitude, duty);
+            (p.frequency, p.amplitude, p.duty) = (f.frequency, f.amplitude, f.duty);
         }
     }
 
@@ -658,19 +662,17 @@ impl Scene {
         serde_json::to_string_pretty(self).expect("a scene always serialises")
     }
 
-    /// Loads a built-in scene by name, or a JSON scene from a file path.
+    /// Loads a built-in scene by name, a scene given as JSON text, or a JSON
+    /// scene from a file path ([`SceneSource`]).
     pub fn load(name_or_path: &str) -> Result<Scene, Error> {
-        if Scene::BUILTIN.contains(&name_or_path) {
-            return Scene::builtin(name_or_path);
-        }
-        let text = std::fs::read_to_string(name_or_path).map_err(|e| {
-            Error::invalid(
+        match SceneSource::find(name_or_path, &[]) {
+            Some(source) => source.read(name_or_path),
+            None => Err(Error::invalid(
                 "scene",
                 name_or_path,
-                format!("one of {}, or a readable JSON scene file ({e})", Scene::BUILTIN.join(", ")),
-            )
-        })?;
-        Scene::from_json(&text)
+                format!("one of {}, a JSON scene file, or the scene's JSON text", Scene::BUILTIN.join(", ")),
+            )),
+        }
     }
 
     /// Every JSON key any scene can have: the scene's own, the switches, then
@@ -875,8 +877,7 @@ impl Scene {
                 return Err(Error::invalid("pump_length_frac", q.pump_length_frac, "above 0 up to 1"));
             }
         }
-        let (f, a, d) = self.forcing();
-        self.check_forcing(f, a, d)?;
+        self.check_forcing(self.forcing())?;
         if let Some(b) = &p.baffle {
             let Some(t) = &p.tube else {
                 return Err(Error::invalid("baffle", true, "false on a circle (the baffle seals the box around a tube)"));
@@ -916,19 +917,10 @@ impl Scene {
         Ok(())
     }
 
-    /// Checks a forcing change (frequency, amplitude, duty) without applying it.
-    pub fn check_forcing(&self, frequency: f64, amplitude: f64, duty: f64) -> Result<(), Error> {
-        if !(frequency.is_finite() && (0.0..=1000.0).contains(&frequency)) {
-            return Err(Error::invalid("f", frequency, "0 to 1000 Hz"));
-        }
-        if !(duty.is_finite() && duty > 0.0 && duty <= 1.0) {
-            return Err(Error::invalid("d", duty, "above 0 up to 1 (the compression duration as a fraction of the period)"));
-        }
-        let r = self.tube().map_or(f64::INFINITY, |t| t.radius);
-        if !(amplitude.is_finite() && amplitude >= 0.0 && amplitude <= r) {
-            return Err(Error::invalid("a", amplitude, format!("0 to the tube radius R = {r}")));
-        }
-        Ok(())
+    /// Checks a forcing for this scene (the amplitude is bounded by its tube's
+    /// radius) without applying it.
+    pub fn check_forcing(&self, f: Forcing) -> Result<(), Error> {
+        f.check(self.tube().map(|t| t.radius))
     }
 
     /// The largest pressure head a scene takes, dyne/cm^2 (about 150 mmHg:

@@ -128,7 +128,7 @@ fn invalid_values_are_refused_naming_the_key() {
 fn aliases_and_grid_changes_are_taken() {
     let mut s = Scene::fast();
     s.set("frequency", "2.5").unwrap();
-    assert_eq!(s.forcing().0, 2.5);
+    assert_eq!(s.forcing().frequency, 2.5);
     s.set("advection", "upwind_momentum_conserving").unwrap();
     assert_eq!(s.advection, Advection::UpwindMomentumConserving);
     // a new grid goes through when its three sizes change together

@@ -60,7 +60,7 @@ pub fn plan_steps(t0: f64, t_end: f64, dt: f64) -> Result<(u64, Option<f64>), St
     if ratio > 1e12 {
         return Err(format!("--t-end {t_end}: {ratio:e} steps of dt = {dt} s is too many"));
     }
-    let n = (ratio - 1e-9).ceil().max(1.0) as u64;
+    let n = tubepump::simulation::substep_count(span, dt) as u64;
     let fits = (n as f64 * dt - span).abs() <= 1e-9 * span.max(dt);
     Ok((n, if fits { None } else { Some(span / n as f64) }))
 }

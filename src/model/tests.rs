@@ -1,0 +1,328 @@
+//! The model's unit tests: the table against the XML, settings, scenes, steps and states.
+
+use super::*;
+use crate::fmi::description;
+use crate::fmi::{Initial, Start, VarType};
+use crate::{Forcing, Scene, State};
+
+fn xml() -> description::ModelDescription {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
+    description::parse(&text).unwrap()
+}
+
+#[test]
+fn generated_table_matches_the_model_description_on_disk() {
+    let md = xml();
+    assert_eq!(table::GUID, md.guid);
+    assert_eq!(table::MODEL_IDENTIFIER, md.co_simulation.model_identifier);
+    let vars = &md.model_variables.variables;
+    assert_eq!(vars.len(), table::VARIABLES.len(), "variable count");
+    for (x, t) in vars.iter().zip(table::VARIABLES.iter()) {
+        let (ty, a) = x.type_of().unwrap();
+        assert_eq!(x.name, t.name);
+        assert_eq!(x.value_reference, t.value_reference, "{}", t.name);
+        assert_eq!(ty, t.ty.name(), "{}", t.name);
+        assert_eq!(x.description, t.description, "{}", t.name);
+        assert_eq!(a.unit.as_deref(), t.unit, "{}", t.name);
+        assert_eq!(a.min.as_ref().map(|s| s.parse::<f64>().unwrap()), t.min, "{}", t.name);
+        assert_eq!(a.max.as_ref().map(|s| s.parse::<f64>().unwrap()), t.max, "{}", t.name);
+        let causality = format!("{:?}", t.causality);
+        assert!(causality.eq_ignore_ascii_case(&x.causality), "{}: {causality} vs {}", t.name, x.causality);
+        let variability = format!("{:?}", t.variability);
+        assert!(variability.eq_ignore_ascii_case(&x.variability), "{}", t.name);
+        let start = match (&a.start, t.start) {
+            (None, None) => true,
+            (Some(s), Some(Start::Real(v))) => s.parse::<f64>().unwrap() == v,
+            (Some(s), Some(Start::Integer(v))) => s.parse::<i32>().unwrap() == v,
+            (Some(s), Some(Start::Boolean(v))) => (s == "true") == v,
+            (Some(s), Some(Start::String(v))) => s == v,
+            _ => false,
+        };
+        assert!(start, "{}: start", t.name);
+    }
+    let cats: Vec<&str> = md.log_categories.categories.iter().map(|c| c.name.as_str()).collect();
+    for c in crate::fmi::logger::CATEGORIES {
+        assert!(cats.contains(&c), "log category {c} missing from the XML");
+    }
+}
+
+#[test]
+fn start_values_are_those_of_the_paper_scene() {
+    let p = Scene::paper();
+    let v = Values::start();
+    assert_eq!(v.scene, "paper");
+    assert_eq!(Forcing::new(v.frequency, v.amplitude, v.duty), p.forcing());
+    assert_eq!((v.mu, v.rho), (p.mu, p.rho));
+    let t = p.tube().unwrap();
+    assert_eq!((v.kappa_t, v.kappa_s, v.kappa_b), (t.kappa_t, t.kappa_s, t.kappa_b));
+    assert_eq!(v.scheme, "volume_conserved");
+    assert_eq!(serde_json::to_value(p.scheme).unwrap(), serde_json::Value::String(v.scheme.clone()));
+    assert_eq!(v.tracers, p.mixing().is_some());
+    assert_eq!(v.threads as usize, p.threads);
+    assert_eq!((v.resolution, v.dt), (1.0, 0.0));
+    assert_eq!(Var::Amplitude.info().max, Some(t.radius), "amplitude's max is the tube radius");
+    // With every value at its start, the effective scene is the paper scene.
+    let m = TubePump::instantiate(None);
+    assert_eq!(m.effective_scene().unwrap(), p);
+}
+
+/// Every variable is bound: settable ones store a value of their type; every
+/// one reads back a value of its type (outputs from a simulation, once built).
+#[test]
+fn every_variable_of_the_xml_is_bound_with_its_type() {
+    let md = xml();
+    for x in &md.model_variables.variables {
+        let var = Var::ALL.iter().copied().find(|v| v.info().name == x.name).expect("variable in the table");
+        let info = var.info();
+        if info.is_settable() {
+            let mut v = Values::start();
+            v.store(var, Value::from_start(info.start.unwrap())).unwrap();
+        } else {
+            assert!(Values::start().store(var, Value::Real(0.0)).is_err(), "{} must not be settable", info.name);
+        }
+        if matches!(info.causality, Causality::Output) {
+            assert_eq!(info.initial, Some(Initial::Calculated), "{}", info.name);
+        }
+    }
+    // Inputs and parameters read back without a simulation, with their type.
+    let m = TubePump::instantiate(None);
+    for var in Var::ALL {
+        if var.info().is_settable() {
+            let value = m.value_of(var).unwrap();
+            assert_eq!(value.ty(), var.info().ty, "{}", var.info().name);
+            assert_eq!(Some(value), var.info().start.map(Value::from_start));
+        }
+    }
+    // Every variable, outputs and calculated parameters included, reads back
+    // with its type from a built simulation (fast scene).
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    m.set(&[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))], Phase::Setup, &log)
+        .unwrap();
+    m.exit_initialization(&log).unwrap();
+    m.do_step(0.0, 0.008, &log).unwrap();
+    for var in Var::ALL {
+        let value = m.get(var as usize, &log).unwrap();
+        assert_eq!(value.ty(), var.info().ty, "{}", var.info().name);
+        if let Value::Real(x) = value {
+            assert!(x.is_finite(), "{} = {x}", var.info().name);
+        }
+    }
+    assert_eq!(m.get(Var::Substeps as usize, &log).unwrap(), Value::Integer(2));
+    assert_eq!(VarType::Real.name(), "Real");
+}
+
+#[test]
+fn scene_names_resolve_and_bad_ones_name_the_choices() {
+    assert_eq!(resolve_scene("fast", None).unwrap(), Scene::fast());
+    assert_eq!(resolve_scene(&Scene::fast().to_json(), None).unwrap(), Scene::fast());
+    let dir = std::env::temp_dir().join(format!("tubepump-model-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut s = Scene::fast();
+    s.name = "mine".into();
+    std::fs::write(dir.join("mine.json"), s.to_json()).unwrap();
+    assert_eq!(resolve_scene("mine", Some(&dir)).unwrap(), s);
+    assert_eq!(resolve_scene("mine.json", Some(&dir)).unwrap(), s);
+    assert_eq!(resolve_scene(dir.join("mine.json").to_str().unwrap(), None).unwrap(), s);
+    let e = resolve_scene("nope", Some(&dir)).unwrap_err();
+    assert!(e.contains("`scene`") && e.contains("nope") && e.contains("mine.json") && e.contains("paper"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn parameters_set_by_the_user_override_the_scene() {
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    let set = |m: &mut TubePump, var: Var, v: Value| m.set(&[(var as usize, v)], Phase::Setup, &log);
+    set(&mut m, Var::Scene, Value::String("fast".into())).unwrap();
+    assert_eq!(m.effective_scene().unwrap(), Scene::fast(), "nothing set: the scene's own");
+    set(&mut m, Var::Mu, Value::Real(0.02)).unwrap();
+    set(&mut m, Var::Dt, Value::Real(0.002)).unwrap();
+    set(&mut m, Var::Tracers, Value::Boolean(true)).unwrap();
+    set(&mut m, Var::Scheme, Value::String("typical".into())).unwrap();
+    set(&mut m, Var::Threads, Value::Integer(1)).unwrap();
+    set(&mut m, Var::Frequency, Value::Real(2.0)).unwrap();
+    let s = m.effective_scene().unwrap();
+    assert_eq!((s.mu, s.dt, s.mixing().is_some(), s.threads, s.forcing().frequency), (0.02, 0.002, true, 1, 2.0));
+    assert_eq!(s.scheme, crate::scene::Scheme::Typical);
+    set(&mut m, Var::Resolution, Value::Real(2.0)).unwrap();
+    let s = m.effective_scene().unwrap();
+    assert_eq!((s.nx, s.nz, s.dt), (32, 256, 0.002), "dt overrides the refined dt");
+}
+
+#[test]
+fn refused_values_change_nothing_and_say_why() {
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    let before = m.values().clone();
+    let e = m
+        .set(&[(Var::Frequency as usize, Value::Real(1.0)), (Var::Duty as usize, Value::Real(0.0))], Phase::Setup, &log)
+        .unwrap_err();
+    assert!(e.message.contains("`duty`") && e.message.contains("above 0"), "{}", e.message);
+    assert_eq!(m.values(), &before, "all or nothing");
+    let e = m.set(&[(Var::Scheme as usize, Value::String("fancy".into()))], Phase::Setup, &log).unwrap_err();
+    assert!(e.message.contains("fancy") && e.message.contains("typical"), "{}", e.message);
+    let e = m.set(&[(Var::Scene as usize, Value::String("nowhere".into()))], Phase::Setup, &log).unwrap_err();
+    assert!(e.message.contains("nowhere"), "{}", e.message);
+    let e = m.set(&[(Var::NetFlow as usize, Value::Real(1.0))], Phase::Setup, &log).unwrap_err();
+    assert!(e.message.contains("net_flow"), "{}", e.message);
+    assert_eq!(m.values(), &before);
+}
+
+#[test]
+fn snapshot_without_a_simulation_round_trips_through_bytes() {
+    let mut m = TubePump::instantiate(None);
+    let log = Logger::silent();
+    m.set(&[(Var::Mu as usize, Value::Real(0.03))], Phase::Setup, &log).unwrap();
+    let s = m.save(&log).unwrap();
+    let back = TubePump::snapshot_from_bytes(&TubePump::snapshot_to_bytes(&s)).unwrap();
+    assert_eq!(back, s);
+    let mut other = TubePump::instantiate(None);
+    other.restore(&back, Phase::Setup, &log).unwrap();
+    assert_eq!(other.values().mu, 0.03);
+}
+
+/// A scene whose forcing and fluid differ from the start values (the paper's).
+fn custom_scene() -> String {
+    let mut s = Scene::fast();
+    s.name = "custom".into();
+    s.put_forcing(Forcing::new(2.45, 0.64, 0.5));
+    s.mu = 0.02;
+    s.threads = 1;
+    s.to_json()
+}
+
+#[test]
+fn a_value_the_user_set_wins_over_the_scene_even_at_its_start_value() {
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    m.set(&[(Var::Scene as usize, Value::String(custom_scene()))], Phase::Setup, &log).unwrap();
+    let s = m.effective_scene().unwrap();
+    assert_eq!((s.forcing().frequency, s.mu), (2.45, 0.02), "never set: the scene's");
+    // 4 Hz and 0.01 are the start values: set by the user, they still win
+    m.set(&[(Var::Frequency as usize, Value::Real(4.0)), (Var::Mu as usize, Value::Real(0.01))], Phase::Setup, &log).unwrap();
+    let s = m.effective_scene().unwrap();
+    assert_eq!((s.forcing().frequency, s.mu), (4.0, 0.01));
+    // and the simulation runs with them
+    m.exit_initialization(&log).unwrap();
+    assert_eq!(m.get(Var::Frequency as usize, &log).unwrap(), Value::Real(4.0));
+    assert_eq!(m.run.as_ref().unwrap().sim.forcing().frequency, 4.0);
+    // a refused set marks nothing as set
+    let mut m = TubePump::instantiate(None);
+    let bad = [(Var::Mu as usize, Value::Real(0.01)), (Var::Scheme as usize, Value::String("fancy".into()))];
+    assert!(m.set(&bad, Phase::Setup, &log).is_err());
+    assert!(!m.settings().user_set.has(Var::Mu));
+}
+
+#[test]
+fn the_threads_limit_is_the_xml_max_and_holds_for_scene_files_too() {
+    assert_eq!(Var::Threads.info().max, Some(MAX_THREADS as f64));
+    let log = Logger::silent();
+    let mut s = Scene::fast();
+    s.threads = 1024;
+    let mut m = TubePump::instantiate(None);
+    m.set(&[(Var::Scene as usize, Value::String(s.to_json()))], Phase::Setup, &log).unwrap();
+    let e = m.exit_initialization(&log).unwrap_err();
+    assert!(
+        e.message.contains("`threads`") && e.message.contains("1024") && e.message.contains("0 (all cores) to 64"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn dt_below_a_thousandth_of_the_scene_dt_is_refused_with_the_rule() {
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    m.set(&[(Var::Scene as usize, Value::String("fast".into())), (Var::Dt as usize, Value::Real(1e-9))], Phase::Setup, &log)
+        .unwrap();
+    let e = m.exit_initialization(&log).unwrap_err();
+    let lowest = format!("{} to 0.1 s", num(0.004 / 1000.0));
+    assert!(e.message.contains("`dt`") && e.message.contains("1e-9") && e.message.contains(&lowest), "{}", e.message);
+    assert!(e.message.contains("1/1000 of the scene's dt 0.004 s"), "{}", e.message);
+    m.set(&[(Var::Dt as usize, Value::Real(4e-6))], Phase::Setup, &log).unwrap();
+    m.exit_initialization(&log).unwrap();
+}
+
+fn fast_model(log: &Logger) -> TubePump {
+    let mut m = TubePump::instantiate(None);
+    m.set(&[(Var::Scene as usize, Value::String("fast".into())), (Var::Threads as usize, Value::Integer(1))], Phase::Setup, log)
+        .unwrap();
+    m.exit_initialization(log).unwrap();
+    m
+}
+
+#[test]
+fn a_step_of_too_many_substeps_is_refused_before_it_starts() {
+    let log = Logger::silent();
+    let mut m = fast_model(&log);
+    m.do_step(0.0, 0.008, &log).unwrap();
+    let limit = max_substeps(16 * 16 * 128);
+    assert_eq!(limit, 80_000);
+    let e = m.do_step(0.008, 4e6, &log).unwrap_err();
+    assert!(e.refused, "the instance stays usable");
+    assert!(e.message.contains("80000") && e.message.contains("at most 320 s"), "{}", e.message);
+    let e = m.do_step(0.008, 1e300, &log).unwrap_err();
+    assert!(e.refused && e.message.contains("1e300"), "{}", e.message);
+    assert_eq!(m.time(), 0.008);
+    m.do_step(0.008, 0.008, &log).unwrap();
+    assert_eq!(m.time(), 0.016);
+}
+
+/// A state whose contents were changed: refused, and the model as it was.
+fn state(s: &mut Snapshot) -> &mut State {
+    &mut s.run.as_mut().unwrap().state
+}
+
+fn refused(m: &mut TubePump, s: &Snapshot, says: &str) {
+    let log = Logger::silent();
+    let before = m.save(&log).unwrap();
+    let e = m.restore(s, Phase::Running, &log).unwrap_err();
+    assert!(e.message.contains(says), "{says}: {}", e.message);
+    assert_eq!(m.save(&log).unwrap(), before, "{says}: the model changed");
+}
+
+#[test]
+fn states_are_checked_on_the_way_in_and_a_refused_one_changes_nothing() {
+    let log = Logger::silent();
+    let mut m = fast_model(&log);
+    m.do_step(0.0, 0.02, &log).unwrap();
+    let good = m.save(&log).unwrap();
+    m.do_step(0.02, 0.02, &log).unwrap();
+    let change = |f: &dyn Fn(&mut Snapshot)| {
+        let mut s = good.clone();
+        f(&mut s);
+        s
+    };
+    refused(&mut m, &change(&|s| s.settings.values.max_retries = i32::MAX), "`max_retries`");
+    refused(&mut m, &change(&|s| s.settings.values.frequency = f64::NAN), "`frequency`");
+    refused(&mut m, &change(&|s| s.settings.values.amplitude = 5.0), "`amplitude`");
+    refused(&mut m, &change(&|s| s.settings.values.duty = -1.0), "`duty`");
+    refused(&mut m, &change(&|s| s.settings.values.threads = 1024), "`threads`");
+    refused(&mut m, &change(&|s| s.settings.values.scheme = "fancy".into()), "`scheme`");
+    refused(&mut m, &change(&|s| s.time = f64::NAN), "time");
+    refused(&mut m, &change(&|s| s.time = 5.0), "communication time");
+    refused(&mut m, &change(&|s| s.run = None), "holds no simulation");
+    // values that disagree with the simulation they were built from
+    refused(&mut m, &change(&|s| s.settings.values.mu = 0.03), "`mu`");
+    refused(&mut m, &change(&|s| s.run.as_mut().unwrap().scene_json = Scene::paper().to_json()), "scene");
+    refused(&mut m, &change(&|s| state(s).phase = f64::NAN), "phase");
+    refused(&mut m, &change(&|s| state(s).frequency = f64::NAN), "forcing");
+    refused(&mut m, &change(&|s| state(s).u[1][7] = f64::INFINITY), "velocity");
+    refused(&mut m, &change(&|s| state(s).u[0].pop().map(|_| ()).unwrap()), "velocity");
+    refused(&mut m, &change(&|s| state(s).points[3][2] = f64::NAN), "points");
+    refused(&mut m, &change(&|s| state(s).points.truncate(10)), "sizes");
+    refused(&mut m, &change(&|s| state(s).diagnostics.mean_flux.truncate(2)), "mean_flux");
+    refused(&mut m, &change(&|s| state(s).diagnostics.cycle_mean_flux.clear()), "cycle_mean_flux");
+    refused(&mut m, &change(&|s| state(s).diagnostics.work = f64::NAN), "diagnostics");
+    refused(&mut m, &change(&|s| state(s).cycle_marks.last_flux_integral.pop().map(|_| ()).unwrap()), "cycle marks");
+    refused(&mut m, &change(&|s| state(s).diagnostics.mixing = Some(0.5)), "sizes");
+    // and the good one still restores, and steps on as before
+    m.restore(&good, Phase::Running, &log).unwrap();
+    assert_eq!(m.time(), 0.02);
+    m.do_step(0.02, 0.02, &log).unwrap();
+    // bytes: a snapshot ends where it ends
+    let mut bytes = TubePump::snapshot_to_bytes(&good);
+    bytes.push(0);
+    assert!(TubePump::snapshot_from_bytes(&bytes).unwrap_err().contains("after its end"));
+}
