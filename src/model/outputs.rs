@@ -155,7 +155,7 @@ impl Outputs for View<'_> {
         at(&self.sim.diagnostics().station_z, 4)
     }
 
-    // the sealed loop (METHOD.md 9): 0 on a scene without a baffle
+    // the sealed loop (docs/method.md 9): 0 on a scene without a baffle
     fn loop_flow(&self) -> f64 {
         self.looped(|l| l.flow)
     }
