@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds build/TubePump.fmu: the release library as binaries/linux64/TubePump.so,
 # modelDescription.xml, resources/ (the built-in scenes as JSON) and
-# documentation/index.html (generated from modelDescription.xml); and
-# build/Windkessel.fmu (crates/windkessel, the same generic FMI layer) likewise.
+# documentation/index.html (generated from modelDescription.xml);
+# build/Windkessel.fmu (crates/windkessel, the same generic FMI layer) likewise;
+# and build/TubePump_Windkessel.ssp, the two coupled as an SSP 1.0 package
+# (scripts/examples/coupled_system.py: the one description of the system).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -33,3 +35,5 @@ strip --strip-debug "$stage/binaries/linux64/Windkessel.so" 2>/dev/null || true
 python3 scripts/gen_docs.py "$wk/modelDescription/modelDescription.xml" > "$stage/documentation/index.html"
 (cd "$stage" && zip -q -r -X ../Windkessel.fmu modelDescription.xml binaries documentation)
 echo "built build/Windkessel.fmu ($(du -h build/Windkessel.fmu | cut -f1))"
+
+python3 scripts/examples/coupled_system.py ssp build/TubePump_Windkessel.ssp

@@ -4,28 +4,83 @@ redoes each step with fmi2GetFMUstate/fmi2SetFMUstate until the exchanged head
 converges (secant on the head). Used by coupled_fmpy.py, the stability study
 (coupling_stability.py), the graft study (graft_study.py) and tests/fmu/.
 
+The system (parameter values, connections) is coupled_system.py's, the one
+source the OSP file and the SSP package are written from.
+
 Jacobi: at each communication point t_n both FMUs' outputs are read, handed to
-the other (pump: pressure_head <- Windkessel's pressure_head; Windkessel: flow <-
-pump's loop_flow), and both step from t_n to t_n + H with those inputs held.
-This is what libcosim's fixed-step algorithm does, so the two masters take the
-same steps (docs/coupling.md).
+the other along coupled_system.CONNECTIONS (pump: pressure_head <- Windkessel's
+pressure_head; Windkessel: flow <- pump's loop_flow), and both step from t_n to
+t_n + H with those inputs held. This is what libcosim's fixed-step algorithm
+does, so the two masters take the same steps (docs/coupling.md).
+
+fmi2Discard means stop: a refused input keeps its old value and a discarded
+fmi2DoStep did not happen (the FMU is back at the step's start, in stepFailed,
+where it takes no set and no step until fmi2SetFMUstate or fmi2Reset), so going
+on would couple the wrong values or step from the wrong time. Every call that
+does not answer fmi2OK raises Discarded with the FMU's own log message; the
+scripts stop with it (docs/coupling.md "When TubePump answers fmi2Discard").
 """
 import pathlib
 import shutil
 import tempfile
 
+import sys
+from ctypes import byref
+
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import calloc, extract, free, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.logging import addLoggerProxy
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import coupled_system  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 PUMP_FMU = ROOT / "build" / "TubePump.fmu"
 WK_FMU = ROOT / "build" / "Windkessel.fmu"
 
 
+class Diverged(Exception):
+    """The coupled run stopped at time t: the coupling diverged, or an FMU
+    refused a call (Discarded)."""
+
+    def __init__(self, t, message):
+        super().__init__(f"t = {t:.4f} s: {message}")
+        self.t = t
+
+
+class Discarded(Diverged):
+    """An FMU answered a call with fmi2Discard or worse; `fmu_message` is what
+    the FMU logged (TubePump and Windkessel always log why)."""
+
+    def __init__(self, unit, call, status, fmu_message):
+        label = {2: "fmi2Discard", 3: "fmi2Error", 4: "fmi2Fatal"}.get(status, f"status {status}")
+        super().__init__(unit.t, f"{unit.name}: {call} answered {label}: {fmu_message or '(no message logged)'}")
+        self.status = status
+        self.fmu_message = fmu_message
+
+
+# fmpy's native logger proxy formats the FMU's printf-style message, but holds one
+# Python logger for the whole process (the last one registered): one logger for
+# every Unit, its messages sorted by instance name. (tests/fmu/conftest.py
+# registers its own for its Slaves: a process that mixes the two hears its
+# messages in whichever registered last.)
+_MESSAGES = {}
+
+
+def _log(env, instance, status, category, message):
+    box = _MESSAGES.get(instance.decode(errors="replace"))
+    if box is not None:
+        box.append((status, category.decode(errors="replace"), message.decode(errors="replace")))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+
+
 class Unit:
-    """One FMU instance with values by name."""
+    """One FMU instance with values by name; calls that do not answer fmi2OK
+    raise Discarded with the FMU's message."""
 
     _extracted = {}
 
@@ -34,27 +89,42 @@ class Unit:
         if path not in Unit._extracted:
             Unit._extracted[path] = (extract(path, unzipdir=tempfile.mkdtemp(prefix="cosim")), read_model_description(path))
         unzipdir, md = Unit._extracted[path]
+        self.name = name
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.ty = {v.name: v.type for v in md.modelVariables}
+        self.messages = _MESSAGES[name] = []
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = _LOGGER
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(self.callbacks))
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate(loggingOn=False)
-        self.fmu.setupExperiment(startTime=0.0)
-        self.set(**values)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=False)
         self.t = 0.0
+        self._call("fmi2SetupExperiment", self.fmu.setupExperiment, startTime=0.0)
+        self.set(**values)
+        self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
+        self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
+
+    def _call(self, what, f, *args, **kw):
+        self.messages.clear()
+        try:
+            return f(*args, **kw)
+        except FMICallException as e:
+            text = " | ".join(m for s, _, m in self.messages if s >= 1)
+            raise Discarded(self, what, e.status, text) from None
 
     def set(self, **values):
         for k, v in values.items():
             ty = self.ty[k]
             if ty == "Real":
-                self.fmu.setReal([self.vr[k]], [float(v)])
+                self._call(f"fmi2SetReal({k} = {float(v)!r})", self.fmu.setReal, [self.vr[k]], [float(v)])
             elif ty == "Integer":
-                self.fmu.setInteger([self.vr[k]], [int(v)])
+                self._call(f"fmi2SetInteger({k} = {int(v)})", self.fmu.setInteger, [self.vr[k]], [int(v)])
             elif ty == "Boolean":
-                self.fmu.setBoolean([self.vr[k]], [bool(v)])
+                self._call(f"fmi2SetBoolean({k} = {bool(v)})", self.fmu.setBoolean, [self.vr[k]], [bool(v)])
             else:
-                self.fmu.setString([self.vr[k]], [str(v)])
+                self._call(f"fmi2SetString({k} = {str(v)!r})", self.fmu.setString, [self.vr[k]], [str(v)])
 
     def get(self, name):
         if self.ty[name] == "Integer":
@@ -62,7 +132,9 @@ class Unit:
         return self.fmu.getReal([self.vr[name]])[0]
 
     def step(self, h):
-        self.fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
+        """One fmi2DoStep from self.t; on fmi2Discard the step did not happen:
+        self.t stays where the FMU stands (its fmi2LastSuccessfulTime)."""
+        self._call(f"fmi2DoStep(t = {self.t:.6g} s, h = {h:g} s)", self.fmu.doStep, currentCommunicationPoint=self.t, communicationStepSize=h)
         self.t += h
 
     def save(self):
@@ -76,52 +148,93 @@ class Unit:
         self.fmu.freeFMUstate(saved[0])
 
     def free(self):
-        self.fmu.terminate()
+        try:
+            self.fmu.terminate()
+        except FMICallException:
+            pass  # an instance in the error state takes no fmi2Terminate; it is freed all the same
         self.fmu.freeInstance()
+        if _MESSAGES.get(self.name) is self.messages:
+            del _MESSAGES[self.name]
 
 
-def pump(scene="fast_loop", **values):
-    return Unit(PUMP_FMU, "pump", scene=scene, threads=1, **values)
+def pump(scene=None, **values):
+    """TubePump with coupled_system.PARAMETERS["pump"] (fast_loop, one thread), `scene` and `values` on top."""
+    v = coupled_system.parameters({"pump": {**({"scene": scene} if scene else {}), **values}})["pump"]
+    return Unit(PUMP_FMU, "pump", **v)
 
 
 def windkessel(**values):
-    return Unit(WK_FMU, "windkessel", **values)
+    """Windkessel with coupled_system.PARAMETERS["windkessel"], `values` on top."""
+    return Unit(WK_FMU, "windkessel", **coupled_system.parameters({"windkessel": values})["windkessel"])
 
 
-class Diverged(Exception):
-    """The coupling left the pump's head range (|dp| > 2e4 dyne/cm2) or a step failed."""
-
-    def __init__(self, t, message):
-        super().__init__(f"t = {t:.4f} s: {message}")
-        self.t = t
+# The two connections: what the Windkessel is handed (the flow) and what the pump is handed (the head).
+FLOW = coupled_system.into("windkessel")
+HEAD = coupled_system.into("pump")
 
 
-def explicit(p, w, H, t_end, record=None):
-    """Jacobi exchange with communication step H from t = 0 to t_end. Returns
-    arrays t, Q (loop_flow), dp (the head handed to the pump), and any `record`
-    outputs of the Windkessel; raises Diverged when the head is refused."""
+def explicit(p, w, H, t_end, record=None, connections=None):
+    """Jacobi exchange with communication step H from t = 0 to t_end along
+    `connections` (coupled_system.CONNECTIONS unless given: (from, output, to,
+    input) with components "pump" and "windkessel"). Returns arrays t, Q (the
+    flow handed to the Windkessel: loop_flow), dp (the head handed to the pump),
+    and any `record` outputs of the Windkessel. Stops with Discarded (the FMU's
+    message) at the first call an FMU refuses: a head or flow out of range, a
+    discarded step."""
+    units = {"pump": p, "windkessel": w}
+    conns = coupled_system.check_connections() if connections is None else tuple(connections)
+    (flow,) = [c for c in conns if c[2] == "windkessel"]
+    (head,) = [c for c in conns if c[2] == "pump"]
+
+    def outputs():
+        return {c: units[c[0]].get(c[1]) for c in conns}
+
     n = int(round(t_end / H))
-    ts, qs, dps, extra = [0.0], [p.get("loop_flow")], [w.get("pressure_head")], {k: [w.get(k)] for k in record or []}
+    v = outputs()
+    ts, qs, dps, extra = [0.0], [v[flow]], [v[head]], {k: [w.get(k)] for k in record or []}
     for k in range(n):
-        q, dp = qs[-1], dps[-1]
-        try:
-            p.set(pressure_head=dp)
-        except FMICallException:
-            raise Diverged(p.t, f"head {dp:.4g} dyne/cm2 refused by TubePump (|dp| <= 2e4)")
-        w.set(flow=q)
-        try:
-            p.step(H)
-            w.step(H)
-        except FMICallException as e:
-            raise Diverged(p.t, f"step failed: {e}")
+        for (_, _, to, inp), x in v.items():
+            units[to].set(**{inp: x})
+        p.step(H)
+        w.step(H)
+        v = outputs()
         ts.append((k + 1) * H)
-        qs.append(p.get("loop_flow"))
-        dps.append(w.get("pressure_head"))
+        qs.append(v[flow])
+        dps.append(v[head])
         for key in extra:
             extra[key].append(w.get(key))
     out = {"t": np.array(ts), "Q": np.array(qs), "dp": np.array(dps)}
     out.update({k: np.array(v) for k, v in extra.items()})
     return out
+
+
+def from_ssp(path):
+    """The pump and the Windkessel as an SSP package describes them, read by
+    fmpy's SSP reader (fmpy.ssp.ssd.read_ssd, which validates the SSD against
+    the SSP 1.0 schema and each .ssv it binds): the FMUs from the package, each
+    component's parameter values, the connections. Returns (pump, windkessel,
+    connections) for `explicit`. fmpy's own simulate_ssp does not get this far
+    on this package (docs/coupling.md "The SSP package")."""
+    import zipfile
+
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(path))
+    components = {c.name: c for c in ssd.system.elements}
+    unpacked = pathlib.Path(tempfile.mkdtemp(prefix="cosim-ssp"))
+    _SCRATCH.append(unpacked)
+    with zipfile.ZipFile(path) as z:
+        z.extractall(unpacked)
+    units = {}
+    for name in ("pump", "windkessel"):
+        c = components[name]
+        values = {}
+        for binding in c.parameterBindings:
+            for pset in binding.parameterValues:
+                values.update({x.name: x.value in ("true", "1") if x.type == "Boolean" else x.value for x in pset.parameters})
+        units[name] = Unit(unpacked / c.source, name, **values)
+    connections = [(x.startElement, x.startConnector, x.endElement, x.endConnector) for x in ssd.system.connections]
+    return units["pump"], units["windkessel"], connections
 
 
 def iterated(p, w, H, t_end, tol=1e-3, max_iter=20):
@@ -131,21 +244,20 @@ def iterated(p, w, H, t_end, tol=1e-3, max_iter=20):
     started from the explicit guess g0 = dp(t_n) and g1 = dp_end(g0). Returns the
     arrays and the pump steps taken per communication step (1 = explicit cost)."""
     n = int(round(t_end / H))
-    ts, qs, dps, iters = [0.0], [p.get("loop_flow")], [w.get("pressure_head")], []
+    ts, qs, dps, iters = [0.0], [p.get(FLOW[1])], [w.get(HEAD[1])], []
     for k in range(n):
         sp, sw = p.save(), w.save()
 
         def trial(g):
+            # an iterate out of the pump's range is refused by the FMU (Discarded)
             p.restore(sp)
             w.restore(sw)
-            if abs(g) > 2e4:
-                raise Diverged(p.t, f"iterate head {g:.4g} out of range")
-            p.set(pressure_head=g)
+            p.set(**{HEAD[3]: g})
             p.step(H)
-            q = p.get("loop_flow")
-            w.set(flow=q)
+            q = p.get(FLOW[1])
+            w.set(**{FLOW[3]: q})
             w.step(H)
-            return q, w.get("pressure_head")
+            return q, w.get(HEAD[1])
 
         g0 = dps[-1]
         q, d0 = trial(g0)
@@ -183,7 +295,14 @@ def cycle_means(t, x, f, t_from):
     return np.array(out)
 
 
+_SCRATCH = []
+
+
 def cleanup():
+    """Removes the folders the FMUs (and SSP packages) were unpacked into."""
     for d, _ in Unit._extracted.values():
         shutil.rmtree(d, ignore_errors=True)
     Unit._extracted.clear()
+    for d in _SCRATCH:
+        shutil.rmtree(d, ignore_errors=True)
+    _SCRATCH.clear()

@@ -2,9 +2,14 @@
 fmpy master (scripts/examples/cosim.py): explicit Jacobi exchange every H, or with
 --iterated the step redone with FMU states until the head converges. Prints the
 cycle means of Q_loop and dp over the last `--window` seconds, their spread, and
-dp/(R Q) (1 on the bed's line dp = R Q).
+dp/(R Q) (1 on the bed's line dp = R Q). The system (values, connections) is
+coupled_system.py's; --pump NAME=VALUE sets any other parameter of the pump.
+When an FMU answers fmi2Discard (a head out of the pump's range, a step that
+stays unstable through its retries) the run stops there with the FMU's message
+and exit status 1: the step did not happen, and going on would couple the wrong
+values (docs/coupling.md "When TubePump answers fmi2Discard").
 
-    .venv/bin/python scripts/examples/coupled_fmpy.py [--scene fast_loop] [--t-end 3] [--window 2] [--H 0.01] [--R 10] [--C 0.05] [--iterated] [--csv out.csv]
+    .venv/bin/python scripts/examples/coupled_fmpy.py [--scene fast_loop] [--t-end 3] [--window 2] [--H 0.01] [--R 10] [--C 0.05] [--iterated] [--pump dt=0.0005] [--csv out.csv]
 """
 import argparse
 import pathlib
@@ -25,13 +30,21 @@ def main():
     ap.add_argument("--C", type=float, default=0.05)
     ap.add_argument("--R", type=float, default=10.0)
     ap.add_argument("--iterated", action="store_true")
+    ap.add_argument("--pump", action="append", default=[], metavar="NAME=VALUE", help="a parameter or input of the pump, set before initialization (repeatable)")
     ap.add_argument("--csv")
     a = ap.parse_args()
-    p = cosim.pump(a.scene)
-    w = cosim.windkessel(C=a.C, R=a.R)
-    f = p.get("frequency")
+    extra = dict(kv.split("=", 1) for kv in a.pump)
     run = cosim.iterated if a.iterated else cosim.explicit
-    r = run(p, w, a.H, a.t_end)
+    try:
+        p = cosim.pump(a.scene, **extra)
+        w = cosim.windkessel(C=a.C, R=a.R)
+        f = p.get("frequency")
+        r = run(p, w, a.H, a.t_end)
+    except cosim.Diverged as e:
+        cosim.cleanup()
+        sys.exit(f"coupled_fmpy.py: the coupled run stopped at {e}")
+    except ValueError as e:
+        sys.exit(f"coupled_fmpy.py: {e}")
     qm = cosim.cycle_means(r["t"], r["Q"], f, a.t_end - a.window)
     pm = cosim.cycle_means(r["t"], r["dp"], f, a.t_end - a.window)
     print(

@@ -1,98 +1,89 @@
 """TubePump.fmu and Windkessel.fmu coupled by libcosim (the Open Simulation
-Platform's co-simulation library, through libcosimpy from PyPI) from an
-OspSystemStructure.xml that names the two FMUs, their start values and the two
-connections (loop_flow -> flow, pressure_head -> pressure_head). libcosim's
-fixedStep algorithm steps every FMU from t_n to t_n + H with the inputs it had at
-t_n (a Jacobi exchange), like scripts/examples/cosim.py's `explicit`.
+Platform's co-simulation library, through libcosimpy from PyPI), from an
+OspSystemStructure.xml or from the SSP package build/TubePump_Windkessel.ssp,
+both written by coupled_system.py (the two FMUs, their parameter values, the
+connections loop_flow -> flow, pressure_head -> pressure_head). libcosim's
+fixedStep algorithm steps every FMU from t_n to t_n + H with the inputs it had
+at t_n (a Jacobi exchange), like scripts/examples/cosim.py's `explicit`.
 
-    .venv/bin/python scripts/examples/coupled_libcosim.py [--t-end 3] [--H 0.01] [--R 10] [--C 0.05]
+    .venv/bin/python scripts/examples/coupled_libcosim.py [--t-end 3] [--H 0.01] [--R 10] [--C 0.05] [--ssp]
 
-writes the system structure to scripts/examples/osp/OspSystemStructure.xml (the
-committed copy is the default case) and prints the cycle means over the last 2 s.
+writes the system structure (or with --ssp the package) into a temporary folder
+and prints the cycle means over the last 2 s. (The committed
+scripts/examples/osp/OspSystemStructure.xml is the default case, written by
+`python3 scripts/examples/coupled_system.py osp`.) A step that an FMU discards stops the run with
+libcosim's error (the FMU's own message is in libcosim's log, on stderr).
 """
 import argparse
 import pathlib
+import sys
+import tempfile
 
 import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import coupled_system  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 OSP_DIR = ROOT / "scripts" / "examples" / "osp"
 
-TEMPLATE = """<?xml version="1.0" encoding="utf-8"?>
-<!-- TubePump (fast_loop) in a Windkessel loop, for libcosim (scripts/examples/coupled_libcosim.py writes it). -->
-<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
-  <StartTime>0.0</StartTime>
-  <BaseStepSize>{H}</BaseStepSize>
-  <Algorithm>fixedStep</Algorithm>
-  <Simulators>
-    <Simulator name="pump" source="{pump}">
-      <InitialValues>
-        <InitialValue variable="scene"><String value="{scene}"/></InitialValue>
-        <InitialValue variable="threads"><Integer value="1"/></InitialValue>
-      </InitialValues>
-    </Simulator>
-    <Simulator name="windkessel" source="{wk}">
-      <InitialValues>
-        <InitialValue variable="C"><Real value="{C}"/></InitialValue>
-        <InitialValue variable="R"><Real value="{R}"/></InitialValue>
-      </InitialValues>
-    </Simulator>
-  </Simulators>
-  <Connections>
-    <VariableConnection>
-      <Variable simulator="pump" name="loop_flow"/>
-      <Variable simulator="windkessel" name="flow"/>
-    </VariableConnection>
-    <VariableConnection>
-      <Variable simulator="windkessel" name="pressure_head"/>
-      <Variable simulator="pump" name="pressure_head"/>
-    </VariableConnection>
-  </Connections>
-</OspSystemStructure>
-"""
+
+class Stopped(Exception):
+    """libcosim could not take a step (an FMU answered fmi2Discard or an error)."""
 
 
-def write_structure(H, C, R, scene="fast_loop", directory=OSP_DIR):
-    directory = pathlib.Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    def rel(p):
-        # relative inside the repository (the committed copy), absolute elsewhere
-        try:
-            return str(pathlib.Path("../" * len(directory.resolve().relative_to(ROOT).parts)) / p)
-        except ValueError:
-            return str(ROOT / p)
-
-    text = TEMPLATE.format(H=repr(H), C=repr(C), R=repr(R), scene=scene, pump=rel("build/TubePump.fmu"), wk=rel("build/Windkessel.fmu"))
-    path = directory / "OspSystemStructure.xml"
-    path.write_text(text)
-    return path
-
-
-def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=OSP_DIR):
-    """Runs the system structure; returns t, Q (pump's loop_flow), dp (the head
-    the Windkessel hands over) at every communication point after the first."""
-    from libcosimpy.CosimEnums import CosimVariableType
+def _execution(kind, path):
+    """A libcosim execution from an OSP file's folder or an SSP package, with
+    libcosim's log at warnings (it logs every parse at debug level)."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
 
     log_output_level(CosimLogLevel.WARNING)
+    if kind == "ssp":
+        return CosimExecution.from_ssp_file(ssp_path=str(path))
+    return CosimExecution.from_osp_config_file(osp_path=str(path))
 
-    path = write_structure(H, C, R, directory=directory)
-    ex = CosimExecution.from_osp_config_file(osp_path=str(path.parent))
-    pump = ex.slave_index_from_instance_name("pump")
-    wk = ex.slave_index_from_instance_name("windkessel")
+
+def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=None, ssp=False):
+    """Writes the system (coupled_system.py, with this H, C, R) as an
+    OspSystemStructure.xml, or with `ssp` as an SSP package, into `directory`
+    (a temporary one if None) and runs it: see `run_execution`."""
+    overrides = {"windkessel": {"C": C, "R": R}}
+    with tempfile.TemporaryDirectory() as scratch:
+        d = pathlib.Path(directory or scratch)
+        if ssp:
+            return run_ssp(coupled_system.write_ssp(d / f"{coupled_system.NAME}.ssp", step=H, overrides=overrides), H, t_end)
+        path = coupled_system.write_osp(d, step=H, overrides=overrides)
+        return run_execution(_execution("osp", path.parent), H, t_end)
+
+
+def run_ssp(path, H, t_end):
+    """Runs an SSP package (libcosim unpacks it and takes its algorithm and step
+    from the SSD's annotation; H must be that step)."""
+    return run_execution(_execution("ssp", path), H, t_end)
+
+
+def run_execution(ex, H, t_end):
+    """Steps a libcosim execution of the system to t_end; returns t, Q (the
+    flow handed to the Windkessel: the pump's loop_flow), dp (the head handed to
+    the pump) at every communication point after the first. Raises Stopped when
+    a step fails."""
+    from libcosimpy.CosimObserver import CosimObserver
+
+    (a, out, _, _), (b, head, _, _) = coupled_system.into("windkessel"), coupled_system.into("pump")
+    ia, ib = ex.slave_index_from_instance_name(a), ex.slave_index_from_instance_name(b)
     vr = lambda s, name: next(v.reference for v in ex.slave_variables(s) if v.name.decode() == name)
-    q_ref, dp_ref = vr(pump, "loop_flow"), vr(wk, "pressure_head")
+    q_ref, dp_ref = vr(ia, out), vr(ib, head)
     obs = CosimObserver.create_last_value()
     ex.add_observer(obs)
     n = int(round(t_end / H))
     t, q, dp = [], [], []
     for k in range(n):
-        assert ex.step(), f"libcosim step {k} failed"
+        if not ex.step():
+            raise Stopped(f"t = {k * H:.4f} s: libcosim could not take the step to {(k + 1) * H:.4f} s: {ex.status()} (the FMU's own message is in libcosim's log above)")
         t.append((k + 1) * H)
-        q.append(obs.last_real_values(pump, [q_ref])[0])
-        dp.append(obs.last_real_values(wk, [dp_ref])[0])
+        q.append(obs.last_real_values(ia, [q_ref])[0])
+        dp.append(obs.last_real_values(ib, [dp_ref])[0])
     return np.array(t), np.array(q), np.array(dp)
 
 
@@ -102,13 +93,14 @@ def main():
     ap.add_argument("--H", type=float, default=0.01)
     ap.add_argument("--C", type=float, default=0.05)
     ap.add_argument("--R", type=float, default=10.0)
+    ap.add_argument("--ssp", action="store_true", help="run from the SSP package instead of the OSP file")
     a = ap.parse_args()
-    import sys
-
-    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
     from cosim import cycle_means
 
-    t, q, dp = run(a.H, a.C, a.R, a.t_end)
+    try:
+        t, q, dp = run(a.H, a.C, a.R, a.t_end, ssp=a.ssp)
+    except Stopped as e:
+        sys.exit(f"libcosim stopped: {e}")
     f = 4.0
     qm, pm = cycle_means(t, q, f, a.t_end - 2.0), cycle_means(t, dp, f, a.t_end - 2.0)
     print(f"libcosim: cycle means over {a.t_end - 2:g}-{a.t_end:g} s: Q = {qm.mean():.4f} +- {qm.std():.4f} cm3/s, dp = {pm.mean():.4f} +- {pm.std():.4f} dyne/cm2, dp/(R Q) = {pm.mean() / (a.R * qm.mean()):.4f}")

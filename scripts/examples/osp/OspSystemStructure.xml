@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- TubePump (fast_loop) in a Windkessel loop, for libcosim (scripts/examples/coupled_libcosim.py writes it). -->
+<!-- TubePump and Windkessel for libcosim, written by scripts/examples/coupled_system.py from its description of the system: edit that, not this. -->
 <OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
   <StartTime>0.0</StartTime>
   <BaseStepSize>0.01</BaseStepSize>

@@ -1,0 +1,309 @@
+"""TubePump.fmu and Windkessel.fmu as one system, described once: the two
+components, their parameter values and the two connections. Every master takes
+the system from here:
+
+- the fmpy master (`cosim.py`: `pump()` and `windkessel()` take their values
+  from PARAMETERS, `explicit` and `iterated` exchange along CONNECTIONS);
+- libcosim's `OspSystemStructure.xml` (`osp_structure`; the committed
+  `scripts/examples/osp/OspSystemStructure.xml` is the default case, and
+  tests/fmu/test_ssp.py checks that it is up to date);
+- the SSP package `build/TubePump_Windkessel.ssp` (System Structure and
+  Parameterization 1.0: `SystemStructure.ssd`, one `.ssv` per component, both
+  FMUs under `resources/`), built by scripts/build_fmu.sh.
+
+Types, causalities and units come from the FMUs' modelDescription.xml, so a
+connection or a parameter that names a variable the FMU lacks, or joins an
+output to anything but an input of the same unit, is refused here, before any
+master sees it. Standard library only: scripts/build_fmu.sh runs it with the
+system's python3.
+
+    python3 scripts/examples/coupled_system.py ssp build/TubePump_Windkessel.ssp   # from build/TubePump.fmu, build/Windkessel.fmu
+    python3 scripts/examples/coupled_system.py osp scripts/examples/osp            # rewrites the committed OspSystemStructure.xml
+"""
+import argparse
+import pathlib
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from xml.sax.saxutils import quoteattr
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+NAME = "TubePump_Windkessel"
+# Communication step (s) and a default run length: the OSP file's BaseStepSize,
+# the SSD's DefaultExperiment (with libcosim's fixed-step annotation).
+STEP = 0.01
+STOP = 3.0
+
+# name -> the FMU file (in build/) and its modelDescription.xml in the repository
+COMPONENTS = {
+    "pump": {"fmu": "TubePump.fmu", "model_description": ROOT / "modelDescription" / "modelDescription.xml"},
+    "windkessel": {"fmu": "Windkessel.fmu", "model_description": ROOT / "crates" / "windkessel" / "modelDescription" / "modelDescription.xml"},
+}
+
+# The values set before initialization. threads = 1: the masters step the two
+# FMUs one after the other, and runs are compared to rounding across masters.
+PARAMETERS = {
+    "pump": {"scene": "fast_loop", "threads": 1},
+    "windkessel": {"C": 0.05, "R": 10.0},
+}
+
+# (from component, output, to component, input): the pump's flow fills the
+# Windkessel, whose head is the one the pump works against.
+CONNECTIONS = (
+    ("pump", "loop_flow", "windkessel", "flow"),
+    ("windkessel", "pressure_head", "pump", "pressure_head"),
+)
+
+SSD_NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    # libcosim reads its algorithm from this annotation of the DefaultExperiment
+    "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+}
+FMI_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
+
+_VARIABLES = {}
+_UNITS = {}
+
+
+def _read(component):
+    if component not in _VARIABLES:
+        root = ET.parse(COMPONENTS[component]["model_description"]).getroot()
+        variables = {}
+        for v in root.iter("ScalarVariable"):
+            ty = next(c for c in v if c.tag in FMI_TYPES)
+            variables[v.get("name")] = {"type": ty.tag, "causality": v.get("causality", "local"), "unit": ty.get("unit")}
+        _VARIABLES[component] = variables
+        _UNITS[component] = {u.get("name"): dict(u.find("BaseUnit").attrib) for u in root.iter("Unit")}
+    return _VARIABLES[component], _UNITS[component]
+
+
+def variable(component, name):
+    """The FMU's declaration of `name`: type, causality and unit (None without one)."""
+    variables, _ = _read(component)
+    if name not in variables:
+        raise ValueError(f"{COMPONENTS[component]['fmu']} has no variable `{name}` (component `{component}`)")
+    return variables[name]
+
+
+def base_unit(component, unit):
+    """The unit's BaseUnit attributes (SI exponents and factor) from the FMU's UnitDefinitions."""
+    return _read(component)[1][unit]
+
+
+def parameters(overrides=None):
+    """PARAMETERS with `overrides` ({component: {name: value}}) on top, each
+    checked against the FMU: a parameter or an input."""
+    out = {c: dict(values) for c, values in PARAMETERS.items()}
+    for c, values in (overrides or {}).items():
+        out[c].update(values)
+    for c, values in out.items():
+        for name in values:
+            causality = variable(c, name)["causality"]
+            if causality not in ("parameter", "input"):
+                raise ValueError(f"`{c}.{name}` is a {causality}: only parameters and inputs take values")
+    return out
+
+
+def check_connections():
+    for a, out, b, inp in CONNECTIONS:
+        va, vb = variable(a, out), variable(b, inp)
+        if va["causality"] != "output" or vb["causality"] != "input":
+            raise ValueError(f"connection {a}.{out} -> {b}.{inp} goes from causality `{va['causality']}` to `{vb['causality']}`: it must go from an output to an input")
+        if (va["type"], va["unit"]) != (vb["type"], vb["unit"]):
+            raise ValueError(f"connection {a}.{out} -> {b}.{inp} joins {va['type']} in {va['unit']} to {vb['type']} in {vb['unit']}")
+    return CONNECTIONS
+
+
+def into(component):
+    """The one connection that ends at `component`: (from, output, to, input)."""
+    (c,) = [c for c in check_connections() if c[2] == component]
+    return c
+
+
+def _text(value, ty):
+    if ty == "Real":
+        return repr(float(value))
+    if ty == "Integer":
+        return str(int(value))
+    if ty == "Boolean":
+        return "true" if value else "false"
+    return str(value)
+
+
+# --- libcosim's OspSystemStructure.xml ---
+
+def osp_structure(sources, step=STEP, overrides=None):
+    """The OspSystemStructure.xml text; `sources`: {component: the FMU's path as
+    the file should name it}."""
+    check_connections()
+    lines = [
+        '<?xml version="1.0" encoding="utf-8"?>',
+        "<!-- TubePump and Windkessel for libcosim, written by scripts/examples/coupled_system.py from its description of the system: edit that, not this. -->",
+        '<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">',
+        "  <StartTime>0.0</StartTime>",
+        f"  <BaseStepSize>{step!r}</BaseStepSize>",
+        "  <Algorithm>fixedStep</Algorithm>",
+        "  <Simulators>",
+    ]
+    for c, values in parameters(overrides).items():
+        lines.append(f"    <Simulator name={quoteattr(c)} source={quoteattr(str(sources[c]))}>")
+        lines.append("      <InitialValues>")
+        for name, value in values.items():
+            ty = variable(c, name)["type"]
+            lines.append(f"        <InitialValue variable={quoteattr(name)}><{ty} value={quoteattr(_text(value, ty))}/></InitialValue>")
+        lines += ["      </InitialValues>", "    </Simulator>"]
+    lines += ["  </Simulators>", "  <Connections>"]
+    for a, out, b, inp in CONNECTIONS:
+        lines += [
+            "    <VariableConnection>",
+            f"      <Variable simulator={quoteattr(a)} name={quoteattr(out)}/>",
+            f"      <Variable simulator={quoteattr(b)} name={quoteattr(inp)}/>",
+            "    </VariableConnection>",
+        ]
+    lines += ["  </Connections>", "</OspSystemStructure>", ""]
+    return "\n".join(lines)
+
+
+def osp_sources(directory):
+    """build/*.fmu as an OSP file in `directory` names them: relative inside the
+    repository (the committed copy), absolute elsewhere."""
+    try:
+        up = pathlib.Path(*[".."] * len(pathlib.Path(directory).resolve().relative_to(ROOT).parts))
+        return {c: up / "build" / d["fmu"] for c, d in COMPONENTS.items()}
+    except ValueError:
+        return {c: ROOT / "build" / d["fmu"] for c, d in COMPONENTS.items()}
+
+
+def write_osp(directory, step=STEP, overrides=None):
+    """Writes directory/OspSystemStructure.xml, naming build/*.fmu."""
+    directory = pathlib.Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / "OspSystemStructure.xml"
+    path.write_text(osp_structure(osp_sources(directory), step, overrides))
+    return path
+
+
+# --- SSP 1.0: SystemStructure.ssd, one .ssv per component ---
+
+def _xmlns(*prefixes):
+    return " ".join(f"xmlns:{p}={quoteattr(SSD_NS[p])}" for p in prefixes)
+
+
+def _unit_elements(units, indent):
+    return [f"{indent}<ssc:Unit name={quoteattr(name)}><ssc:BaseUnit {' '.join(f'{k}={quoteattr(v)}' for k, v in attrs.items())}/></ssc:Unit>" for name, attrs in units.items()]
+
+
+def ssv(component, values):
+    """The component's parameter set: every value typed as the FMU declares it,
+    Reals with the FMU's unit, defined in the set's Units."""
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', f'<ssv:ParameterSet {_xmlns("ssc", "ssv")} version="1.0" name={quoteattr(component)}>', "  <ssv:Parameters>"]
+    units = {}
+    for name, value in values.items():
+        v = variable(component, name)
+        unit = ""
+        if v["type"] == "Real" and v["unit"]:
+            unit = f" unit={quoteattr(v['unit'])}"
+            units[v["unit"]] = base_unit(component, v["unit"])
+        lines.append(f"    <ssv:Parameter name={quoteattr(name)}><ssv:{v['type']} value={quoteattr(_text(value, v['type']))}{unit}/></ssv:Parameter>")
+    lines.append("  </ssv:Parameters>")
+    if units:
+        lines += ["  <ssv:Units>", *_unit_elements(units, "    "), "  </ssv:Units>"]
+    lines += ["</ssv:ParameterSet>", ""]
+    return "\n".join(lines)
+
+
+def ssv_path(component):
+    return f"resources/{component}.ssv"
+
+
+def ssd(step=STEP, stop=STOP, overrides=None):
+    """SystemStructure.ssd: the two components (FMUs in resources/, connectors
+    for their parameters and connected variables, a parameter binding to their
+    .ssv), the connections, the units of the connectors, and a default
+    experiment with libcosim's fixed-step algorithm."""
+    values = parameters(overrides)
+    check_connections()
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<ssd:SystemStructureDescription {_xmlns("ssd", "ssc", "ssv", "osp")} version="1.0" name={quoteattr(NAME)}>',
+        f'  <ssd:System name={quoteattr(NAME)} description="TubePump (a sealed loop scene) working against a Windkessel: loop_flow fills the compliance, whose head the pump works against">',
+        "    <ssd:Elements>",
+    ]
+    units = {}
+    for c, d in COMPONENTS.items():
+        connected = [(inp, "input") for a, out, b, inp in CONNECTIONS if b == c] + [(out, "output") for a, out, b, inp in CONNECTIONS if a == c]
+        lines.append(f'      <ssd:Component name={quoteattr(c)} source={quoteattr("resources/" + d["fmu"])} type="application/x-fmu-sharedlibrary">')
+        lines.append("        <ssd:Connectors>")
+        for name, kind in [(n, "parameter") for n in values[c]] + connected:
+            v = variable(c, name)
+            unit = ""
+            if v["type"] == "Real" and v["unit"]:
+                unit = f" unit={quoteattr(v['unit'])}"
+                units[v["unit"]] = base_unit(c, v["unit"])
+            lines.append(f"          <ssd:Connector name={quoteattr(name)} kind={quoteattr(kind)}><ssc:{v['type']}{unit}/></ssd:Connector>")
+        lines += [
+            "        </ssd:Connectors>",
+            "        <ssd:ParameterBindings>",
+            f"          <ssd:ParameterBinding source={quoteattr(ssv_path(c))}/>",
+            "        </ssd:ParameterBindings>",
+            "      </ssd:Component>",
+        ]
+    lines += ["    </ssd:Elements>", "    <ssd:Connections>"]
+    for a, out, b, inp in CONNECTIONS:
+        lines.append(f"      <ssd:Connection startElement={quoteattr(a)} startConnector={quoteattr(out)} endElement={quoteattr(b)} endConnector={quoteattr(inp)}/>")
+    lines += ["    </ssd:Connections>", "  </ssd:System>", "  <ssd:Units>", *_unit_elements(units, "    "), "  </ssd:Units>"]
+    lines += [
+        f"  <ssd:DefaultExperiment startTime=\"0.0\" stopTime={quoteattr(repr(float(stop)))}>",
+        "    <ssd:Annotations>",
+        '      <ssc:Annotation type="com.opensimulationplatform">',
+        f"        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize={quoteattr(repr(float(step)))}/></osp:Algorithm>",
+        "      </ssc:Annotation>",
+        "    </ssd:Annotations>",
+        "  </ssd:DefaultExperiment>",
+        "</ssd:SystemStructureDescription>",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_ssp(path, fmu_dir=ROOT / "build", step=STEP, stop=STOP, overrides=None):
+    """Writes the SSP package (a zip): SystemStructure.ssd, resources/*.ssv and
+    the two FMUs from fmu_dir. Entries carry a fixed date, so the same inputs
+    give the same bytes."""
+    path = pathlib.Path(path)
+    values = parameters(overrides)
+    members = [("SystemStructure.ssd", ssd(step, stop, overrides).encode(), zipfile.ZIP_DEFLATED)]
+    members += [(ssv_path(c), ssv(c, values[c]).encode(), zipfile.ZIP_DEFLATED) for c in COMPONENTS]
+    # an FMU is a zip already: stored, not compressed again
+    members += [("resources/" + d["fmu"], (pathlib.Path(fmu_dir) / d["fmu"]).read_bytes(), zipfile.ZIP_STORED) for d in COMPONENTS.values()]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with zipfile.ZipFile(path, "w") as z:
+        for name, data, compression in members:
+            info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = compression
+            info.external_attr = 0o644 << 16
+            z.writestr(info, data)
+    return path
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="what", required=True)
+    s = sub.add_parser("ssp", help="write the SSP package")
+    s.add_argument("path", nargs="?", default=str(ROOT / "build" / f"{NAME}.ssp"))
+    s.add_argument("--fmu-dir", default=str(ROOT / "build"))
+    o = sub.add_parser("osp", help="write OspSystemStructure.xml into a directory")
+    o.add_argument("directory", nargs="?", default=str(ROOT / "scripts" / "examples" / "osp"))
+    a = ap.parse_args()
+    try:
+        path = write_ssp(a.path, a.fmu_dir) if a.what == "ssp" else write_osp(a.directory)
+    except (ValueError, OSError) as e:
+        sys.exit(f"coupled_system.py: {e}")
+    print(f"built {path}" + (f" ({path.stat().st_size / 1e6:.1f} MB)" if a.what == "ssp" else ""))
+
+
+if __name__ == "__main__":
+    main()
