@@ -11,8 +11,9 @@ at t_n (a Jacobi exchange), like scripts/examples/cosim.py's `explicit`.
 writes the system structure (or with --ssp the package) into a temporary folder
 and prints the cycle means over the last 2 s. (The committed
 scripts/examples/osp/OspSystemStructure.xml is the default case, written by
-`python3 scripts/examples/coupled_system.py osp`.) A step that an FMU discards stops the run with
-libcosim's error (the FMU's own message is in libcosim's log, on stderr).
+`python3 scripts/examples/coupled_system.py osp`.) A step that an FMU
+discards stops the run with libcosim's error and exit status 1; libcosim logs
+the FMU's own message at its DEBUG level (--log-level DEBUG, on stderr).
 """
 import argparse
 import pathlib
@@ -32,19 +33,20 @@ class Stopped(Exception):
     """libcosim could not take a step (an FMU answered fmi2Discard or an error)."""
 
 
-def _execution(kind, path):
+def _execution(kind, path, log_level="WARNING"):
     """A libcosim execution from an OSP file's folder or an SSP package, with
-    libcosim's log at warnings (it logs every parse at debug level)."""
+    libcosim's log from `log_level` up (at DEBUG it logs every parse, and the
+    FMUs' messages: libcosim logs even an fmi2Discard's reason at DEBUG)."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
-    log_output_level(CosimLogLevel.WARNING)
+    log_output_level(CosimLogLevel[log_level])
     if kind == "ssp":
         return CosimExecution.from_ssp_file(ssp_path=str(path))
     return CosimExecution.from_osp_config_file(osp_path=str(path))
 
 
-def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=None, ssp=False):
+def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=None, ssp=False, log_level="WARNING"):
     """Writes the system (coupled_system.py, with this H, C, R) as an
     OspSystemStructure.xml, or with `ssp` as an SSP package, into `directory`
     (a temporary one if None) and runs it: see `run_execution`."""
@@ -52,15 +54,15 @@ def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=None, ssp=False):
     with tempfile.TemporaryDirectory() as scratch:
         d = pathlib.Path(directory or scratch)
         if ssp:
-            return run_ssp(coupled_system.write_ssp(d / f"{coupled_system.NAME}.ssp", step=H, overrides=overrides), H, t_end)
+            return run_ssp(coupled_system.write_ssp(d / f"{coupled_system.NAME}.ssp", step=H, overrides=overrides), H, t_end, log_level)
         path = coupled_system.write_osp(d, step=H, overrides=overrides)
-        return run_execution(_execution("osp", path.parent), H, t_end)
+        return run_execution(_execution("osp", path.parent, log_level), H, t_end)
 
 
-def run_ssp(path, H, t_end):
+def run_ssp(path, H, t_end, log_level="WARNING"):
     """Runs an SSP package (libcosim unpacks it and takes its algorithm and step
     from the SSD's annotation; H must be that step)."""
-    return run_execution(_execution("ssp", path), H, t_end)
+    return run_execution(_execution("ssp", path, log_level), H, t_end)
 
 
 def run_execution(ex, H, t_end):
@@ -80,7 +82,12 @@ def run_execution(ex, H, t_end):
     t, q, dp = [], [], []
     for k in range(n):
         if not ex.step():
-            raise Stopped(f"t = {k * H:.4f} s: libcosim could not take the step to {(k + 1) * H:.4f} s: {ex.status()} (the FMU's own message is in libcosim's log above)")
+            from libcosimpy._internal import get_last_error_message
+
+            raise Stopped(
+                f"t = {k * H:.4f} s: libcosim could not take the step to {(k + 1) * H:.4f} s: {get_last_error_message().strip()} "
+                "(libcosim logs the FMU's own reason at DEBUG: --log-level DEBUG shows it)"
+            )
         t.append((k + 1) * H)
         q.append(obs.last_real_values(ia, [q_ref])[0])
         dp.append(obs.last_real_values(ib, [dp_ref])[0])
@@ -94,11 +101,12 @@ def main():
     ap.add_argument("--C", type=float, default=0.05)
     ap.add_argument("--R", type=float, default=10.0)
     ap.add_argument("--ssp", action="store_true", help="run from the SSP package instead of the OSP file")
+    ap.add_argument("--log-level", default="WARNING", choices=["TRACE", "DEBUG", "INFO", "WARNING", "ERROR"], help="libcosim's log (to stderr)")
     a = ap.parse_args()
     from cosim import cycle_means
 
     try:
-        t, q, dp = run(a.H, a.C, a.R, a.t_end, ssp=a.ssp)
+        t, q, dp = run(a.H, a.C, a.R, a.t_end, ssp=a.ssp, log_level=a.log_level)
     except Stopped as e:
         sys.exit(f"libcosim stopped: {e}")
     f = 4.0

@@ -1,18 +1,22 @@
-"""TubePump + Windkessel coupled (issue 11, items 3, 4, 6), on short fast_loop runs:
-the fmpy master and libcosim (from an OspSystemStructure.xml) agree, and the
-iterated coupling (FMU states, secant on the head) converges where the explicit
-exchange fails."""
+"""TubePump + Windkessel coupled, on short fast_loop runs: the fmpy master and
+libcosim (from an OspSystemStructure.xml) agree, the iterated coupling (FMU
+states, secant on the head) converges where the explicit exchange fails, and a
+master stops with the FMU's message when TubePump answers fmi2Discard
+(docs/coupling.md "When TubePump answers fmi2Discard")."""
 import pathlib
+import subprocess
 import sys
 
 import numpy as np
 import pytest
+from fmpy.fmi2 import fmi2LastSuccessfulTime
 from fmpy.validation import validate_fmu
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts" / "examples"))
 import cosim  # noqa: E402
 import coupled_libcosim  # noqa: E402
+from conftest import DISCARD, ERROR  # noqa: E402
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -66,9 +70,50 @@ def test_iterated_coupling_converges_where_the_explicit_one_fails():
             w.free()
 
     reference = run(cosim.explicit, 0.005)
-    with pytest.raises(cosim.Diverged):
+    with pytest.raises(cosim.Diverged) as refused:
         run(cosim.explicit, 0.03)
+    # the explicit master stops at the refused head, with TubePump's own words
+    assert refused.value.status == DISCARD and "fmi2SetReal(pressure_head" in str(refused.value), refused.value
+    assert "`pressure_head`: allowed -20000 to 20000 dyne/cm2; not applied" in refused.value.fmu_message
     r = run(lambda p, w, H, T: cosim.iterated(p, w, H, T, tol=1e-3), 0.03)
     assert swing(r, T) <= 2 * swing(reference, T), (swing(r, T), swing(reference, T))
     assert np.abs(r["dp"]).max() < 2e4
     assert r["trials"].mean() < 6, r["trials"]
+
+
+# fast_loop at dt = 0.004 s (8 times its own; the baffle's tethers are explicit and
+# go unstable) with no retries: the FMU discards the step from t = 0.09 s.
+UNSTABLE = {"dt": 0.004, "max_retries": 0}
+
+
+def test_a_discarded_step_stops_the_master_with_the_fmus_message():
+    p, w = cosim.pump(**UNSTABLE), cosim.windkessel()
+    try:
+        with pytest.raises(cosim.Discarded) as stopped:
+            cosim.explicit(p, w, 0.01, 1.0)
+        e = stopped.value
+        assert e.status == DISCARD and "pump: fmi2DoStep" in str(e), e
+        assert "went unstable" in e.fmu_message and "max_retries" in e.fmu_message, e.fmu_message
+        # the step did not happen: the pump stands at its start, and the master
+        # stepped the Windkessel no further
+        assert 0 < e.t < 1.0
+        assert p.t == w.t == e.t == p.fmu.getRealStatus(fmi2LastSuccessfulTime)
+        # the instance is in stepFailed: the master could not have set the next head
+        with pytest.raises(cosim.Discarded) as refused:
+            p.set(pressure_head=1.0)
+        assert refused.value.status == ERROR and "stepFailed" in refused.value.fmu_message
+    finally:
+        p.free()
+        w.free()
+
+
+def test_the_example_master_stops_with_the_fmus_message():
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "examples" / "coupled_fmpy.py"), "--t-end", "1", *[f"--pump={k}={v}" for k, v in UNSTABLE.items()]],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
+    assert "the coupled run stopped at t = 0.0900 s: pump: fmi2DoStep" in r.stderr and "went unstable" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and "cycle means" not in r.stdout
