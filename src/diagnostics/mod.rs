@@ -5,7 +5,7 @@
 //! u^{n+1}, with the stability guard, the pumping power and the sealed loop's
 //! measures (`measure.rs`). The field statistics (finite, CFL, max, rms, mean
 //! u_z) are summed inside the fluid solver's last pass over the field
-//! (`FieldStats`, `src/fluid/solver.rs`), because a pass of their own would
+//! (`FieldStats`, `src/fluid/solver/stats.rs`), because a pass of their own would
 //! cross the whole field once more; `measure.rs` turns them into diagnostics.
 //! The FMU's `mixing_entropy_rate` is dS/dt over a communication step, which
 //! only the FMU knows (`src/model.rs`).

@@ -1,10 +1,49 @@
-//! The parts a scene is made of (issue 10, item 2): the tube or the circle, the
-//! pumping, the baffle, the load, the mixing tracers. Each part holds its own
-//! keys (METHOD.md's names); a scene's JSON holds the keys of its parts and no
+//! The parts a scene is made of: the tube or the circle, the pumping, the
+//! baffle, the load, the mixing tracers. Each part holds its own keys
+//! (METHOD.md's names); a scene's JSON holds the keys of its parts and no
 //! others. A part's keys that a JSON scene leaves out take the defaults below
-//! (the `paper` scene's values).
+//! (the `paper` scene's values). Each part says here, in its [`Part`] impl,
+//! its name, how a JSON scene switches it on and where [`Parts`] keeps it; the
+//! JSON reader and writer go through the one list of them (`json.rs`).
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
+
+/// The parts of a scene; `None` = the scene does not have it (and its JSON has
+/// none of its keys). Exactly one of `tube`, `circle` is present.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Parts {
+    pub tube: Option<TubePart>,
+    pub circle: Option<CirclePart>,
+    pub pumping: Option<PumpingPart>,
+    pub baffle: Option<BafflePart>,
+    pub load: Option<LoadPart>,
+    pub mixing: Option<MixingPart>,
+}
+
+/// How a scene's JSON says that it has a part.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Switch {
+    /// `"structure": NAME` (the tube, the circle)
+    Structure,
+    /// the part's own key is there (the pumping's `pumping`, the load's `dp`)
+    Key(&'static str),
+    /// `KEY: true` (the baffle, the mixing)
+    Flag(&'static str),
+}
+
+/// A part of a scene.
+pub trait Part: Serialize + DeserializeOwned + Default + 'static {
+    /// its name in messages and in the state's `parts`
+    const NAME: &'static str;
+    const SWITCH: Switch;
+    /// the part this one needs (the load needs the baffle)
+    const NEEDS: Option<&'static str> = None;
+    /// what a scene without the part adds to take one of its keys (messages)
+    const HINT: Option<&'static str> = None;
+    fn of(p: &Parts) -> &Option<Self>;
+    fn of_mut(p: &mut Parts) -> &mut Option<Self>;
+}
 
 /// Rest second difference of the bending triples (METHOD.md section 4).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
@@ -74,6 +113,17 @@ impl Default for TubePart {
     }
 }
 
+impl Part for TubePart {
+    const NAME: &'static str = "tube";
+    const SWITCH: Switch = Switch::Structure;
+    fn of(p: &Parts) -> &Option<Self> {
+        &p.tube
+    }
+    fn of_mut(p: &mut Parts) -> &mut Option<Self> {
+        &mut p.tube
+    }
+}
+
 /// The 2-D tensioned circle of the paper's Fig. 2 (METHOD.md section 8).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -91,6 +141,17 @@ pub struct CirclePart {
 impl Default for CirclePart {
     fn default() -> Self {
         CirclePart { radius: 0.5, n: 0, kappa_c: 50.0 }
+    }
+}
+
+impl Part for CirclePart {
+    const NAME: &'static str = "circle";
+    const SWITCH: Switch = Switch::Structure;
+    fn of(p: &Parts) -> &Option<Self> {
+        &p.circle
+    }
+    fn of_mut(p: &mut Parts) -> &mut Option<Self> {
+        &mut p.circle
     }
 }
 
@@ -129,6 +190,18 @@ impl Default for PumpingPart {
     }
 }
 
+impl Part for PumpingPart {
+    const NAME: &'static str = "pumping";
+    const SWITCH: Switch = Switch::Key("pumping");
+    const HINT: Option<&'static str> = Some("add the pumping part with \"pumping\": \"raised_cosine\"");
+    fn of(p: &Parts) -> &Option<Self> {
+        &p.pumping
+    }
+    fn of_mut(p: &mut Parts) -> &mut Option<Self> {
+        &mut p.pumping
+    }
+}
+
 /// The baffle that seals the box's cross-section around the tube (METHOD.md
 /// section 9): the box becomes a closed loop through the tube.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -149,6 +222,18 @@ impl Default for BafflePart {
     }
 }
 
+impl Part for BafflePart {
+    const NAME: &'static str = "baffle";
+    const SWITCH: Switch = Switch::Flag("baffle");
+    const HINT: Option<&'static str> = Some("add the baffle with \"baffle\": true");
+    fn of(p: &Parts) -> &Option<Self> {
+        &p.baffle
+    }
+    fn of_mut(p: &mut Parts) -> &mut Option<Self> {
+        &mut p.baffle
+    }
+}
+
 /// The pressure head the pump works against (METHOD.md section 9): a uniform
 /// body force -(dp/Lz) e_z on every node. Needs the baffle.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
@@ -156,6 +241,19 @@ impl Default for BafflePart {
 pub struct LoadPart {
     /// dyne/cm^2; positive opposes flow in +z
     pub dp: f64,
+}
+
+impl Part for LoadPart {
+    const NAME: &'static str = "load";
+    const SWITCH: Switch = Switch::Key("dp");
+    const NEEDS: Option<&'static str> = Some("baffle");
+    const HINT: Option<&'static str> = Some("a load needs the baffle (\"baffle\": true)");
+    fn of(p: &Parts) -> &Option<Self> {
+        &p.load
+    }
+    fn of_mut(p: &mut Parts) -> &mut Option<Self> {
+        &mut p.load
+    }
 }
 
 /// Tracers and the mixing entropy (METHOD.md section 7).
@@ -169,5 +267,17 @@ pub struct MixingPart {
 impl Default for MixingPart {
     fn default() -> Self {
         MixingPart { mixing_cells: [4, 4, 32] }
+    }
+}
+
+impl Part for MixingPart {
+    const NAME: &'static str = "mixing";
+    const SWITCH: Switch = Switch::Flag("mixing");
+    const HINT: Option<&'static str> = Some("add the tracers with \"mixing\": true");
+    fn of(p: &Parts) -> &Option<Self> {
+        &p.mixing
+    }
+    fn of_mut(p: &mut Parts) -> &mut Option<Self> {
+        &mut p.mixing
     }
 }

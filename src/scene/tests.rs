@@ -1,4 +1,6 @@
+use super::json::{all_part_keys, part_switches, CORE_KEYS};
 use super::*;
+use serde_json::Value;
 
 #[test]
 fn builtin_scenes_are_valid_and_round_trip_through_json() {
@@ -14,7 +16,7 @@ fn core_keys_are_the_scene_s_own_fields() {
     // CORE_KEYS must list exactly the keys Scene serialises besides its parts
     let Value::Object(m) = serde_json::to_value(Scene { h: Some(0.125), ..Scene::paper() }).unwrap() else { panic!() };
     let part_keys: Vec<String> =
-        all_part_keys().into_iter().flat_map(|(_, k)| k).chain(PART_SWITCHES.iter().map(|s| s.to_string())).collect();
+        all_part_keys().into_iter().flat_map(|(_, k)| k).chain(part_switches().into_iter().map(|s| s.to_string())).collect();
     let mut own: Vec<&str> = m.keys().map(|k| k.as_str()).filter(|k| !part_keys.iter().any(|p| p == k)).collect();
     let mut want = CORE_KEYS.to_vec();
     own.sort();
@@ -35,6 +37,30 @@ fn reference_scenes_load_in_the_reference_format() {
             assert_eq!(s.baffle().is_some(), case["scene"]["baffle"] == Value::Bool(true), "{name}");
         }
     }
+}
+
+#[test]
+fn every_part_is_in_the_one_list_and_reads_back() {
+    // a part missing from PARTS would be dropped by names(), the writer and the reader
+    let all = Parts {
+        tube: Some(TubePart::default()),
+        pumping: Some(PumpingPart::default()),
+        baffle: Some(BafflePart::default()),
+        load: Some(LoadPart { dp: 3.0 }),
+        mixing: Some(MixingPart::default()),
+        ..Parts::default()
+    };
+    assert_eq!(all.names(), ["tube", "pumping", "baffle", "load", "mixing"]);
+    let Value::Object(m) = serde_json::to_value(&all).unwrap() else { panic!() };
+    assert_eq!(Parts::from_map(m).unwrap(), all);
+    let circle = Parts { circle: Some(CirclePart::default()), ..Parts::default() };
+    let Value::Object(m) = serde_json::to_value(&circle).unwrap() else { panic!() };
+    assert_eq!(Parts::from_map(m).unwrap(), circle);
+    let names: Vec<&str> = super::json::PARTS.iter().map(|e| e.name()).collect();
+    assert_eq!(names, ["tube", "circle", "pumping", "baffle", "load", "mixing"]);
+    // `vc_w2` is gone: the strict reader refuses it (the reference reader drops it)
+    let e = Scene::from_json(&Scene::fast().to_json().replacen('{', "{\"vc_w2\": \"integral\",", 1)).unwrap_err();
+    assert!(e.to_string().contains("vc_w2"), "{e}");
 }
 
 #[test]

@@ -1,0 +1,202 @@
+//! Transforms, projection and Helmholtz division (METHOD.md section 3):
+//!     (rho/dt - mu L) u^{n+1} + G p = rho u^n/dt - rho A(u^n) + f^n,  G.u^{n+1} = 0
+//! solved mode by mode:
+//!     u_hat = (r_hat - d (d.r_hat)/|d|^2) / (rho/dt + mu lambda).
+//!
+//! Layout, chosen so every transform runs over contiguous lines:
+//! - real fields (i*Ny + j)*Nz + k (z contiguous);
+//! - the real-to-complex transform runs along each z line, in groups of `GROUP`
+//!   lines whose results are written out transposed, to (kz, i, j) (j contiguous);
+//! - y transforms then run on contiguous lines; each kz plane is transposed in
+//!   cache to (j, i) for the x transforms, and the spectrum stays in that
+//!   (kz, j, i) layout for the projection; the inverse retraces the steps.
+//!
+//! The right-hand side (with upwind advection) is fused into the z transforms,
+//! the 1/N normalisation into the Helmholtz division, and the stability
+//! statistics (finite, CFL, max, rms, mean u_z) into the inverse z transforms.
+//! Every plan and buffer is made in `new`; `step` allocates nothing.
+//!
+//! The solver and the step's order (this file); the right-hand side
+//! (`rhs.rs`); the transforms, their transposes and the passes over lines and
+//! planes (`transforms.rs`); the projection and Helmholtz division
+//! (`projection.rs`); the field statistics (`stats.rs`).
+
+mod projection;
+mod rhs;
+mod stats;
+mod transforms;
+#[cfg(test)]
+mod tests;
+
+pub use stats::FieldStats;
+
+use super::force::ForceDensity;
+use super::symbols::Symbols;
+use crate::grid::Grid;
+use crate::phases::{Laps, PhaseTimes};
+use projection::Division;
+use stats::LineStats;
+use crate::scene::{Advection, Scheme};
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+use std::sync::Arc;
+
+/// z lines transformed together before their spectra are written out transposed.
+const GROUP: usize = 16;
+
+/// One worker thread's scratch.
+struct Scratch {
+    /// GROUP z spectra of each component
+    tile: [Vec<Complex64>; 3],
+    /// one z line of each component
+    line: [Vec<f64>; 3],
+    advect: [Vec<f64>; 3],
+    real_scratch: Vec<Complex64>,
+    plane: Vec<Complex64>,
+    fft_scratch: Vec<Complex64>,
+}
+
+pub struct FluidSolver {
+    pub grid: Grid,
+    nzc: usize,
+    pub symbols: Symbols,
+    pub rho: f64,
+    pub mu: f64,
+    pub advection: Advection,
+    r2c: Option<Arc<dyn RealToComplex<f64>>>,
+    c2r: Option<Arc<dyn ComplexToReal<f64>>>,
+    fft_x: Arc<dyn Fft<f64>>,
+    ifft_x: Arc<dyn Fft<f64>>,
+    fft_y: Arc<dyn Fft<f64>>,
+    ifft_y: Arc<dyn Fft<f64>>,
+    /// the three spectra, (kz, i, j) between the y and x transforms, else (kz, j, i)
+    spec: [Vec<Complex64>; 3],
+    /// one per worker thread
+    scratch: Vec<Scratch>,
+    /// per z line: sum of A(u)_c (momentum-conserving advection)
+    line_sums: Vec<[f64; 3]>,
+    line_stats: Vec<LineStats>,
+    /// a uniform body force on every node, dyne/cm^3 (the load of METHOD.md 9)
+    pub body_force: [f64; 3],
+}
+
+impl FluidSolver {
+    pub fn new(grid: Grid, scheme: Scheme, rho: f64, mu: f64, advection: Advection, threads: usize) -> FluidSolver {
+        let (nx, ny, nz) = (grid.nx, grid.ny, grid.nz);
+        let nzc = nz / 2 + 1;
+        let symbols = Symbols::new(scheme, [nx, ny, nz], [nx, ny, nzc], grid.h);
+        let mut rp = RealFftPlanner::<f64>::new();
+        // Nz = 1 (2-D): the z "transform" is the identity, done by hand.
+        let (r2c, c2r) = if nz > 1 { (Some(rp.plan_fft_forward(nz)), Some(rp.plan_fft_inverse(nz))) } else { (None, None) };
+        let mut cp = FftPlanner::<f64>::new();
+        let fft_x = cp.plan_fft_forward(nx);
+        let ifft_x = cp.plan_fft_inverse(nx);
+        let fft_y = cp.plan_fft_forward(ny);
+        let ifft_y = cp.plan_fft_inverse(ny);
+        let real_scratch_len = match (&r2c, &c2r) {
+            (Some(a), Some(b)) => a.get_scratch_len().max(b.get_scratch_len()),
+            _ => 0,
+        };
+        let fft_scratch_len = [&fft_x, &ifft_x, &fft_y, &ifft_y]
+            .iter()
+            .map(|p| p.get_inplace_scratch_len().max(p.get_outofplace_scratch_len()))
+            .max()
+            .unwrap_or(0);
+        let zero = Complex64::new(0.0, 0.0);
+        let scratch = (0..threads.max(1))
+            .map(|_| Scratch {
+                tile: std::array::from_fn(|_| vec![zero; GROUP * nzc]),
+                line: std::array::from_fn(|_| vec![0.0; nz]),
+                advect: std::array::from_fn(|_| vec![0.0; nz]),
+                real_scratch: vec![zero; real_scratch_len],
+                plane: vec![zero; nx * ny],
+                fft_scratch: vec![zero; fft_scratch_len],
+            })
+            .collect();
+        FluidSolver {
+            grid,
+            nzc,
+            symbols,
+            rho,
+            mu,
+            advection,
+            r2c,
+            c2r,
+            fft_x,
+            ifft_x,
+            fft_y,
+            ifft_y,
+            spec: std::array::from_fn(|_| vec![zero; nx * ny * nzc]),
+            scratch,
+            line_sums: vec![[0.0; 3]; nx * ny],
+            line_stats: vec![LineStats::default(); nx * ny],
+            body_force: [0.0; 3],
+        }
+    }
+
+    /// Advances u^n to u^{n+1} in place, with the spread force f^n (dyne/cm^3),
+    /// which it consumes: `force` is left zero and unmarked, ready for the next
+    /// spreading. Only its marked lines are read.
+    pub fn step(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64) -> FieldStats {
+        let mut clock = PhaseTimes::default();
+        self.step_timed(u, force, dt, &mut clock)
+    }
+
+    /// As [`FluidSolver::step`], charging its three parts to phases 2-4 of `times`.
+    pub fn step_timed(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64, times: &mut PhaseTimes) -> FieldStats {
+        let mut laps = Laps::start();
+        let rho_dt = self.rho / dt;
+        self.forward_rhs(u, force, rho_dt);
+        laps.lap(times, 2);
+        let advection_force_z = self.advection_force_z();
+        self.add_uniform();
+        let division = Division { rho_dt, mu: self.mu, norm: 1.0 / self.grid.len() as f64 };
+        if self.nzc > 1 {
+            self.plane_pass(Some(division), true);
+        } else {
+            // 2-D: a single kz plane, so the passes split its lines instead
+            for c in 0..3 {
+                self.transform_xy(c, true);
+            }
+            self.project_and_divide(division);
+            for c in 0..3 {
+                self.transform_xy(c, false);
+            }
+        }
+        laps.lap(times, 3);
+        let stats = FieldStats { advection_force_z, ..self.inverse_all(u, true) };
+        laps.lap(times, 4);
+        stats
+    }
+
+    /// Transforms of the real fields `u` into the spectra (unnormalised),
+    /// leaving them in the projection's (kz, j, i) layout.
+    pub fn forward(&mut self, u: &[Vec<f64>; 3]) {
+        self.forward_z(u);
+        if self.nzc > 1 {
+            self.plane_pass(None, false);
+        } else {
+            for c in 0..3 {
+                self.transform_xy(c, true);
+            }
+        }
+    }
+
+    /// Exactly the transforms of one step (three forward, three inverse, with
+    /// their transposes, without the guard's statistics) on the solver's own
+    /// buffers, for the bench's FFT floor.
+    /// Leaves `u` untouched (the inverse lands in `sink`, one field long).
+    pub fn run_transforms_only(&mut self, u: &[Vec<f64>; 3], sink: &mut [Vec<f64>; 3]) {
+        if self.nzc > 1 {
+            self.forward_z(u);
+            self.plane_pass(None, true);
+        } else {
+            self.forward(u);
+            for c in 0..3 {
+                self.transform_xy(c, false);
+            }
+        }
+        self.inverse_all(sink, false);
+    }
+}

@@ -1,0 +1,95 @@
+//! The built-in scenes: the paper's (Tables 1 and 2), a faster one at half
+//! its resolution, the 2-D circle, and both tubes sealed into a loop.
+
+use super::{Advection, BafflePart, CirclePart, LoadPart, Parts, PumpingPart, Scene, Scheme, TubePart};
+use crate::error::Error;
+
+impl Scene {
+    /// The built-in scenes.
+    pub fn builtin(name: &str) -> Result<Scene, Error> {
+        match name {
+            "paper" => Ok(Scene::paper()),
+            "fast" => Ok(Scene::fast()),
+            "circle" => Ok(Scene::circle()),
+            "paper_loop" => Ok(Scene::paper_loop()),
+            "fast_loop" => Ok(Scene::fast_loop()),
+            _ => Err(Error::invalid("scene", name, format!("one of {} (or a JSON scene file)", Scene::BUILTIN.join(", ")))),
+        }
+    }
+
+    pub const BUILTIN: [&'static str; 5] = ["paper", "fast", "circle", "paper_loop", "fast_loop"];
+
+    /// Tables 1 and 2 of the paper.
+    pub fn paper() -> Scene {
+        Scene {
+            name: "paper".into(),
+            lx: 4.0,
+            ly: 4.0,
+            lz: 32.0,
+            nx: 32,
+            ny: 32,
+            nz: 256,
+            h: None,
+            dt: 0.001,
+            rho: 1.0,
+            mu: 0.01,
+            scheme: Scheme::VolumeConserved,
+            advection: Advection::Upwind,
+            cfl_limit: 1.0,
+            threads: 0,
+            parts: Parts { tube: Some(TubePart::default()), pumping: Some(PumpingPart::default()), ..Parts::default() },
+        }
+    }
+
+    /// Half the paper's resolution in every direction, for demos and tests.
+    pub fn fast() -> Scene {
+        let p = Scene::paper();
+        Scene {
+            name: "fast".into(),
+            nx: 16,
+            ny: 16,
+            nz: 128,
+            dt: 0.004,
+            parts: Parts { tube: Some(TubePart { m1: 40, m2: 65, ..TubePart::default() }), ..p.parts.clone() },
+            ..p
+        }
+    }
+
+    /// The 2-D volume-conservation check of the paper's Fig. 2.
+    pub fn circle() -> Scene {
+        Scene {
+            name: "circle".into(),
+            lx: 2.0,
+            ly: 2.0,
+            lz: 2.0 / 128.0,
+            nx: 128,
+            ny: 128,
+            nz: 1,
+            dt: 1e-4,
+            parts: Parts { circle: Some(CirclePart::default()), ..Parts::default() },
+            ..Scene::paper()
+        }
+    }
+
+    /// `s` sealed into a loop (METHOD.md section 9): the baffle (kappa_bf 4e5),
+    /// a load at dp = 0 and momentum-conserving advection.
+    fn sealed(s: Scene, name: &str) -> Scene {
+        Scene {
+            name: name.into(),
+            advection: Advection::UpwindMomentumConserving,
+            parts: Parts { baffle: Some(BafflePart::default()), load: Some(LoadPart::default()), ..s.parts.clone() },
+            ..s
+        }
+    }
+
+    /// The paper's tube in the sealed loop, for pump curves.
+    pub fn paper_loop() -> Scene {
+        Scene::sealed(Scene::paper(), "paper_loop")
+    }
+
+    /// `fast` in the sealed loop at dt = 0.0005 (the stiff baffle's tethers blow
+    /// up at 0.004): for tests and demos; its flows are qualitative (METHOD.md 9).
+    pub fn fast_loop() -> Scene {
+        Scene { dt: 0.0005, ..Scene::sealed(Scene::fast(), "fast_loop") }
+    }
+}
