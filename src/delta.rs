@@ -105,7 +105,7 @@ avx2_dispatch! {
 ///
 /// # Safety
 /// No other thread may touch those nodes meanwhile.
-unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<f64>; 3]) {
+unsafe fn spread_points(grid: &Grid, order: &[u32], stencils: &[Stencil], force: &[[f64; 3]], weight: &[f64], f: &[Shared<'_, f64>; 3]) {
     let (ny, nz) = (grid.ny, grid.nz);
     let cell = grid.cell_volume();
     for &k in order {

@@ -20,11 +20,11 @@ pub mod fmi {
 pub mod grid;
 pub mod model;
 pub mod parallel;
-pub mod phases;
 pub mod pumping;
 pub mod report;
 pub mod scene;
 pub mod simulation;
+pub mod stages;
 pub mod state;
 pub mod structure;
 /// VTK output, with the `vtk` feature (`cargo build --release --features vtk`)

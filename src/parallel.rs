@@ -4,6 +4,7 @@
 //! fixed order, so runs are bit-identical across thread counts.
 
 use rayon::prelude::*;
+use std::marker::PhantomData;
 use std::ops::Range;
 
 /// The contiguous range of `n` items that part `t` of `parts` takes.
@@ -25,20 +26,36 @@ pub fn each_part<P: Send, F: Fn(usize, &mut P) + Sync>(parts: &mut [P], f: F) {
 
 /// A slice shared between the parts of a partitioned loop, each of which writes
 /// only the indices it owns (disjoint line ranges, or disjoint same-colour blocks).
+/// It holds the slice's exclusive borrow `'a`, so the slice cannot be used
+/// otherwise, or dropped, while a `Shared` of it lives:
+///
+/// ```compile_fail
+/// let mut v = vec![0.0f64; 4];
+/// let s = tubepump::parallel::Shared::new(&mut v);
+/// drop(v); // the borrow is still held by `s`
+/// let _kept = s;
+/// ```
 #[derive(Clone, Copy)]
-pub struct Shared<T> {
+pub struct Shared<'a, T> {
     ptr: *mut T,
     len: usize,
+    borrow: PhantomData<&'a mut [T]>,
 }
 
 // SAFETY: a `Shared` is only used inside one partitioned loop whose parts write
-// disjoint indices (see each use); the borrow it came from outlives the loop.
-unsafe impl<T: Send> Send for Shared<T> {}
-unsafe impl<T: Send> Sync for Shared<T> {}
+// disjoint indices (see each use); the borrow it came from outlives it (`'a`).
+unsafe impl<T: Send> Send for Shared<'_, T> {}
+unsafe impl<T: Send> Sync for Shared<'_, T> {}
 
-impl<T> Shared<T> {
-    pub fn new(slice: &mut [T]) -> Shared<T> {
-        Shared { ptr: slice.as_mut_ptr(), len: slice.len() }
+impl<'a, T> Shared<'a, T> {
+    pub fn new(slice: &'a mut [T]) -> Shared<'a, T> {
+        Shared { ptr: slice.as_mut_ptr(), len: slice.len(), borrow: PhantomData }
+    }
+
+    /// The three components of a field, each shared.
+    pub fn each(fields: &'a mut [Vec<T>; 3]) -> [Shared<'a, T>; 3] {
+        let [a, b, c] = fields;
+        [Shared::new(a), Shared::new(b), Shared::new(c)]
     }
 
     /// # Safety

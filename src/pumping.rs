@@ -1,8 +1,8 @@
 //! Targets of the pumping section from the integrated phase (METHOD.md section 5,
 //! paper eqs. 2.13-2.16 reconstructed).
 
-use crate::scene::{PumpingKind, PumpingPart, Scene};
-use crate::structure::{Tethers, TubeGeometry};
+use crate::scene::{Part, PumpingKind, PumpingPart, Scene, TubePart};
+use crate::structure::{Structure, Tethers, TubeGeometry};
 use std::f64::consts::PI;
 
 /// A tethered point of the pumping section.
@@ -29,16 +29,27 @@ pub struct Pumping {
     pub l_p: f64,
     /// box length (the literal formula measures in it), cm
     pub lz: f64,
+    /// the tube's tether family: the index in `Structure::tethers` whose
+    /// targets move and whose work is the pumping power
+    pub family: usize,
     pub points: Vec<PumpedPoint>,
 }
 
 impl Pumping {
+    /// The pumping of a scene that has the part, a tube and the tube's tethers
+    /// (kappa_t > 0); else none.
+    pub fn for_scene(s: &Scene, structure: &Structure, tube: Option<&TubeGeometry>) -> Option<Pumping> {
+        let family = structure.tether_family(TubePart::NAME)?;
+        Some(Pumping::for_tube(s, s.pumping()?, tube?, family))
+    }
+
     /// The pumping section of a tube: rings with |z0 - z_c| <= l_p/2 (with a
-    /// 1e-9 L tolerance), z_c = z_s + 0.375 L, l_p = 0.25 L by default.
-    pub fn for_tube(s: &Scene, pp: &PumpingPart, g: &TubeGeometry) -> Pumping {
+    /// 1e-9 L tolerance), z_c = z_s + 0.375 L, l_p = 0.25 L by default; the
+    /// tube's tethers are family `family` of the structure.
+    pub fn for_tube(s: &Scene, pp: &PumpingPart, g: &TubeGeometry, family: usize) -> Pumping {
         let z_c = g.z_start + pp.pump_center_frac * g.length;
         let l_p = pp.pump_length_frac * g.length;
-        let mut p = Pumping { kind: pp.kind, radius: g.radius, axis: g.axis, z_c, l_p, lz: s.lz, points: Vec::new() };
+        let mut p = Pumping { kind: pp.kind, radius: g.radius, axis: g.axis, z_c, l_p, lz: s.lz, family, points: Vec::new() };
         for k1 in 0..g.m2 {
             let z0 = g.z0(k1);
             if (z0 - z_c).abs() > 0.5 * l_p + 1e-9 * g.length {
@@ -79,8 +90,10 @@ impl Pumping {
         self.time_factor(phase, amplitude, duty) * self.profile(self.z_c)
     }
 
-    /// Z = ((R - A) cos t + Lx/2, (R - A) sin t + Ly/2, z0) for the pumped points.
-    pub fn update_targets(&self, phase: f64, amplitude: f64, duty: f64, tethers: &mut Tethers) {
+    /// Z = ((R - A) cos t + Lx/2, (R - A) sin t + Ly/2, z0) for the pumped
+    /// points, in the tube's tether family.
+    pub fn update_targets(&self, phase: f64, amplitude: f64, duty: f64, structure: &mut Structure) {
+        let tethers: &mut Tethers = &mut structure.tethers[self.family];
         let tf = self.time_factor(phase, amplitude, duty);
         for p in &self.points {
             let a = tf * p.profile;
@@ -99,7 +112,7 @@ mod tests {
     fn raised_cosine_peaks_at_the_amplitude_and_vanishes_outside_the_window() {
         let s = Scene::paper();
         let (_, g) = tube::build(&s, s.tube().unwrap());
-        let p = Pumping::for_tube(&s, s.pumping().unwrap(), &g);
+        let p = Pumping::for_tube(&s, s.pumping().unwrap(), &g, 0);
         assert_eq!(p.points.len(), 33 * 80, "the paper scene pumps rings k1 = 32..64");
         let peak = p.displacement_at_centre(0.25, 0.64, 0.5);
         assert!((peak - 0.64).abs() < 1e-15);
@@ -107,5 +120,30 @@ mod tests {
         assert_eq!(p.displacement_at_centre(3.0, 0.64, 0.5), 0.0);
         let edge = p.profile(p.z_c + 0.5 * p.l_p);
         assert!(edge.abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_pumping_moves_and_measures_the_tube_s_tether_family_wherever_it_is() {
+        let s = Scene::fast_loop();
+        let a = crate::structure::assemble(&s);
+        let mut st = a.structure;
+        // put the baffle's family first: the tube's is then family 1
+        st.tethers.reverse();
+        let p = Pumping::for_scene(&s, &st, a.tube.as_ref()).unwrap();
+        assert_eq!((p.family, st.tethers[p.family].name.as_str()), (1, "tube"));
+        let baffle_targets = st.tethers[0].target.clone();
+        p.update_targets(0.25, 0.64, 0.5, &mut st);
+        assert_eq!(st.tethers[0].target, baffle_targets, "the baffle's targets stay");
+        let k = p.points.iter().max_by(|a, b| a.profile.total_cmp(&b.profile)).unwrap().tether as usize;
+        assert!(st.tethers[1].target[k] != st.initial[k], "the tube's targets move");
+        // the power is the tube's tethers' work: nonzero for a velocity along Z - X
+        let v: Vec<[f64; 3]> =
+            st.points.iter().zip(&st.tethers[1].target).map(|(x, z)| [z[0] - x[0], z[1] - x[1], 0.0]).collect();
+        let mut v = v;
+        v.resize(st.len(), [0.0; 3]);
+        assert!(crate::diagnostics::pump_power(Some(&p), &st, &v) > 0.0);
+        // and none without the tube's tethers
+        st.tethers.remove(1);
+        assert!(Pumping::for_scene(&s, &st, a.tube.as_ref()).is_none());
     }
 }

@@ -159,7 +159,7 @@ pub fn columns(d: &Diagnostics, dim: Dimension) -> Vec<Column> {
         c.push(Column::new("mixing", "1"));
         c.push(Column::new("entropy", "1"));
     }
-    if d.looped.is_some() {
+    if d.sealed_loop.is_some() {
         c.extend(LOOP_COLUMNS.iter().map(|(n, u)| Column::new(*n, u)));
     }
     c
@@ -236,7 +236,7 @@ pub fn values(d: &Diagnostics) -> Vec<f64> {
         v.push(d.mixing.unwrap_or(f64::NAN));
         v.push(d.entropy.unwrap_or(f64::NAN));
     }
-    if let Some(l) = &d.looped {
+    if let Some(l) = &d.sealed_loop {
         v.extend(loop_values(l));
     }
     v

@@ -1,17 +1,16 @@
-//! The time step in METHOD.md section 6's order, the stability guard, and the
-//! whole state.
+//! The time step in METHOD.md section 6's order and the whole state. The
+//! stability guard is the measurements' (`diagnostics/measure.rs`); each part
+//! of the simulation is built by its own module from the scene.
 
 use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
-use crate::diagnostics::{
-    enclosed_volume, pump_power, CycleMarks, LoopCycle, LoopDiagnostics, Measures, Mixing, Stations, StepView,
-};
+use crate::diagnostics::{pump_power, Measures, StepView};
 use crate::fluid::solver::FluidSolver;
 use crate::fluid::ForceDensity;
 use crate::grid::Grid;
-use crate::phases::{Laps, PhaseTimes};
 use crate::pumping::Pumping;
 use crate::scene::Scene;
-use crate::structure::{baffle, circle, tube, BaffleGeometry, Structure, TubeGeometry};
+use crate::stages::{Laps, Stage, StageTimes};
+use crate::structure::{self, Assembly, BaffleGeometry, Structure, TubeGeometry};
 use crate::{Diagnostics, Error, Forcing, State};
 
 /// With `threads = 0`, 3-D grids with fewer nodes than this run on one thread.
@@ -55,8 +54,8 @@ pub struct Simulation {
     spreader: Spreader,
     /// where the bench's transforms land (made on first use)
     transform_sink: Option<[Vec<f64>; 3]>,
-    /// wall time per phase of the step, summed (the bench's breakdown)
-    phase_times: PhaseTimes,
+    /// wall time per stage of the step, summed (the bench's breakdown)
+    stage_times: StageTimes,
 }
 
 impl Simulation {
@@ -64,78 +63,10 @@ impl Simulation {
     pub fn new(scene: Scene) -> Result<Simulation, Error> {
         scene.validate()?;
         let grid = Grid::new(scene.nx, scene.ny, scene.nz, scene.spacing());
-        // only the parts the scene has are built
-        let (mut structure, tube) = match (scene.tube(), scene.circle_part()) {
-            (Some(t), _) => {
-                let (s, g) = tube::build(&scene, t);
-                (s, Some(g))
-            }
-            (None, Some(c)) => (circle::build(&scene, c), None),
-            (None, None) => unreachable!("a validated scene has a tube or a circle"),
-        };
-        let baffle = scene.baffle().map(|b| baffle::append(&mut structure, &scene, b));
-        let pumping = match (scene.pumping(), &tube) {
-            (Some(p), Some(g)) if structure.tethers_of("tube").is_some() => Some(Pumping::for_tube(&scene, p, g)),
-            _ => None,
-        };
-        let stations = match (scene.tube(), &tube) {
-            (Some(t), Some(g)) if t.n_stations > 0 => Some(Stations::new(t, &grid, g)),
-            _ => None,
-        };
-        let centre_ring = match (scene.pumping(), &tube) {
-            (Some(p), Some(g)) => {
-                let z_c = g.z_start + p.pump_center_frac * g.length;
-                (((z_c - g.z_start) / g.ds).round().max(0.0) as usize).min(g.m2 - 1)
-            }
-            (None, Some(g)) => ((0.375 * (g.m2 - 1) as f64).round() as usize).min(g.m2 - 1),
-            _ => 0,
-        };
-        let (mixing, tracers) = match scene.mixing() {
-            Some(part) => {
-                let (m, t) = Mixing::new(&scene, part);
-                (Some(m), t)
-            }
-            None => (None, Vec::new()),
-        };
-        let n = grid.len();
-        let np = structure.len();
-        let nstations = stations.as_ref().map_or(0, |s| s.z.len());
-        let volume0 = match &tube {
-            Some(g) => enclosed_volume(&structure.points, g),
-            None => circle::area(&structure.points),
-        };
-        let diag = Diagnostics {
-            station_z: stations.as_ref().map_or(Vec::new(), |s| s.z.clone()),
-            flux: vec![0.0; nstations],
-            flux_integral: vec![0.0; nstations],
-            mean_flux: vec![0.0; nstations],
-            cycle_mean_flux: vec![0.0; nstations],
-            pumping_flux: vec![0.0; nstations],
-            disc_area: stations.as_ref().map_or(0.0, |s| s.disc_area),
-            volume: volume0,
-            volume0,
-            dt: scene.dt,
-            mixing: mixing.as_ref().map(|_| 0.0),
-            entropy: mixing.as_ref().map(|m| m.s0),
-            looped: baffle.map(|_| LoopDiagnostics { dp: scene.pressure_head(), ..LoopDiagnostics::default() }),
-            ..Diagnostics::default()
-        };
-        let marks = CycleMarks {
-            last_t: 0.0,
-            last_flux_integral: vec![0.0; nstations],
-            last_work: 0.0,
-            cycle_index: 0,
-            looped: baffle.map(|_| LoopCycle::fresh(0.0, 0.0)),
-        };
-        let threads = match scene.threads {
-            // automatic: a small 3-D grid gains nothing from a second thread
-            // (fast, 32k nodes: 2.23 ms/step on one, 2.39 on two), so it leaves
-            // the other core free; the 2-D circle's long x/y transforms do gain
-            // (3.05 -> 1.68 ms), so a 2-D grid takes all cores
-            0 if grid.len() < AUTO_THREADS_MIN_NODES && grid.nz > 1 => 1,
-            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-            n => n,
-        };
+        let Assembly { structure, tube, baffle } = structure::assemble(&scene);
+        let pumping = Pumping::for_scene(&scene, &structure, tube.as_ref());
+        let (measures, diag, tracers) = Measures::new(&scene, &grid, &structure, tube.as_ref(), baffle.as_ref());
+        let threads = worker_threads(scene.threads, &grid);
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
@@ -146,14 +77,14 @@ impl Simulation {
         } else {
             None
         };
-        let ntracers = tracers.len();
+        let (n, np, ntracers) = (grid.len(), structure.len(), tracers.len());
         let solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection, threads);
         let spreader = Spreader::new(&grid, np, threads);
         Ok(Simulation {
             threads,
             spreader,
             transform_sink: None,
-            phase_times: PhaseTimes::default(),
+            stage_times: StageTimes::default(),
             forcing: scene.forcing(),
             pressure_head: scene.pressure_head(),
             phase: 0.0,
@@ -170,13 +101,7 @@ impl Simulation {
             tube,
             baffle,
             pumping,
-            measures: Measures {
-                stations,
-                mixing,
-                centre_ring,
-                marks,
-                plane_sums: if baffle.is_some() { vec![0.0; grid.nz] } else { Vec::new() },
-            },
+            measures,
             tracers,
             diag,
             pool,
@@ -230,9 +155,8 @@ impl Simulation {
     fn advance_one(&mut self, dt: f64) -> Result<(), Error> {
         let mut laps = Laps::start();
         // (1) targets Z^n from the phase at t_n
-        if let (Some(p), Some(t)) = (&self.pumping, self.structure.tethers.first_mut()) {
-            // the tube's family is the first (tube::build makes it)
-            p.update_targets(self.phase, self.forcing.amplitude, self.forcing.duty, t);
+        if let Some(p) = &self.pumping {
+            p.update_targets(self.phase, self.forcing.amplitude, self.forcing.duty, &mut self.structure);
         }
         // (2) forces F^n from X^n, and the delta stencils at X^n: both only read
         // the points, so with threads the two run side by side
@@ -246,14 +170,14 @@ impl Simulation {
             structure.compute_forces(&structure.points, force);
             compute_stencils_parallel(grid, &structure.points, stencils, 1);
         }
-        laps.lap(&mut self.phase_times, 0);
+        laps.lap(&mut self.stage_times, Stage::Forces);
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
-        laps.lap(&mut self.phase_times, 1);
+        laps.lap(&mut self.stage_times, Stage::Spreading);
         // (4) fluid step to u^{n+1}, with the load -(dp/Lz) e_z on every node
         // added after the spreading (METHOD.md 9)
         self.solver.body_force = [0.0, 0.0, -self.pressure_head / self.grid.lz];
-        let stats = self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.phase_times);
+        let stats = self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.stage_times);
         laps = Laps::start();
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
         interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
@@ -279,7 +203,7 @@ impl Simulation {
                 }
             }
         }
-        laps.lap(&mut self.phase_times, 5);
+        laps.lap(&mut self.stage_times, Stage::Move);
         // (6) phase and time, then the diagnostics from u^{n+1}
         self.phase += self.forcing.frequency * dt;
         self.diag.t += dt;
@@ -303,19 +227,19 @@ impl Simulation {
             pressure_head: self.pressure_head,
         };
         let measured = self.measures.after_step(&mut self.diag, &view, dt, stats);
-        laps.lap(&mut self.phase_times, 6);
-        self.phase_times.steps += 1;
+        laps.lap(&mut self.stage_times, Stage::Diagnostics);
+        self.stage_times.steps += 1;
         measured
     }
 
-    /// Wall time per phase of the steps taken so far (summed; see [`PHASES`](crate::phases::PHASES)).
-    pub fn phase_times(&self) -> PhaseTimes {
-        self.phase_times
+    /// Wall time per stage of the steps taken so far (summed; see [`Stage`]).
+    pub fn stage_times(&self) -> StageTimes {
+        self.stage_times
     }
 
-    /// Starts the phase clock's sums again (the bench, after its warm-up).
-    pub fn reset_phase_times(&mut self) {
-        self.phase_times = PhaseTimes::default();
+    /// Starts the stage clock's sums again (the bench, after its warm-up).
+    pub fn reset_stage_times(&mut self) {
+        self.stage_times = StageTimes::default();
     }
 
     pub fn time(&self) -> f64 {
@@ -442,7 +366,9 @@ impl Simulation {
         if s.diagnostics.flux.len() != self.diag.flux.len() || s.cycle_marks.last_flux_integral.len() != self.diag.flux.len() {
             return Err(Error::StateMismatch("a different number of flux stations".into()));
         }
-        if s.diagnostics.looped.is_some() != self.baffle.is_some() || s.cycle_marks.looped.is_some() != self.baffle.is_some() {
+        if s.diagnostics.sealed_loop.is_some() != self.baffle.is_some()
+            || s.cycle_marks.sealed_loop.is_some() != self.baffle.is_some()
+        {
             return Err(Error::StateMismatch("the loop's diagnostics do not fit this simulation's baffle".into()));
         }
         self.check_forcing(s.forcing())?;
@@ -510,6 +436,18 @@ impl Simulation {
 pub fn substep_count(span: f64, max_dt: f64) -> f64 {
     // 1e-9: a span that is a multiple of max_dt up to rounding takes that many steps
     ((span / max_dt) - 1e-9).ceil().max(1.0)
+}
+
+/// The worker threads for a scene's `threads` (0 = automatic): a small 3-D
+/// grid gains nothing from a second thread, so it leaves the other cores free;
+/// a 2-D grid's long x/y transforms do gain, so it takes all cores
+/// (docs/performance.md, "Automatic thread count").
+fn worker_threads(threads: usize, grid: &Grid) -> usize {
+    match threads {
+        0 if grid.len() < AUTO_THREADS_MIN_NODES && grid.nz > 1 => 1,
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
 }
 
 /// Equal substeps no longer than `max_dt` covering `span`: (count, dt).

@@ -252,12 +252,12 @@ fn bench_prints_a_markdown_row_per_scene_and_thread_count() {
     } else {
         assert_eq!(cells[7], "n/a (build with --features fftw)");
     }
-    // the breakdown: a column per phase, each >= 0, and their sum last
-    assert!(rows[3].contains("spreading [ms]") && rows[3].ends_with("sum of phases [ms] |"), "{}", rows[3]);
+    // the breakdown: a column per stage, each >= 0, and their sum last
+    assert!(rows[3].contains("spreading [ms]") && rows[3].ends_with("sum of stages [ms] |"), "{}", rows[3]);
     let phases: Vec<f64> = rows[5].trim_matches('|').split('|').skip(3).map(|c| c.trim().parse().unwrap()).collect();
     let (sum, parts) = phases.split_last().unwrap();
-    assert_eq!(parts.len(), tubepump::phases::PHASES.len(), "{}", rows[5]);
+    assert_eq!(parts.len(), tubepump::stages::STAGES.len(), "{}", rows[5]);
     assert!(parts.iter().all(|&x| x >= 0.0) && *sum > 0.0, "{}", rows[5]);
     let total: f64 = parts.iter().sum();
-    assert!((total - sum).abs() <= 0.01 * sum + 0.002, "phases add up to the printed sum: {total} vs {sum}");
+    assert!((total - sum).abs() <= 0.01 * sum + 0.002, "the stages add up to the printed sum: {total} vs {sum}");
 }

@@ -116,7 +116,7 @@ fn run_case(name: &str, case: &Value) -> Check {
 /// The sealed loop's values (METHOD.md 9, `golden_loop.json`).
 fn check_loop(case: &Value, sim: &Simulation, c: &mut Check) {
     let d = sim.diagnostics();
-    let l = d.looped.as_ref().expect("a loop case builds the loop's diagnostics");
+    let l = d.sealed_loop.as_ref().expect("a loop case builds the loop's diagnostics");
     let b = *sim.baffle().expect("a loop case has a baffle");
     let want = |k: &str| case[k].as_f64().unwrap_or_else(|| panic!("golden_loop case lacks {k}"));
     assert_eq!(b.count as u64, case["baffle_points"].as_u64().unwrap(), "baffle points");

@@ -42,7 +42,7 @@ fn in_a_steady_state_the_structure_carries_the_load() {
     let mut c = sim(Scene::fast_loop(), &[("a", "0"), ("mu", "1"), ("dp", "20")]);
     c.advance_to(1.0).unwrap();
     let d = c.diagnostics();
-    let l = d.looped.as_ref().unwrap();
+    let l = d.sealed_loop.as_ref().unwrap();
     let g = c.grid();
     let load = dp * g.lx * g.ly;
     println!(
@@ -70,9 +70,9 @@ fn every_plane_carries_the_loop_flow_up_to_the_nyquist_mode() {
     for _ in 0..200 {
         with.step().unwrap();
         without.step().unwrap();
-        dev_with = dev_with.max(with.diagnostics().looped.as_ref().unwrap().plane_flux_deviation);
-        dev_without = dev_without.max(without.diagnostics().looped.as_ref().unwrap().plane_flux_deviation);
-        q = q.max(with.diagnostics().looped.as_ref().unwrap().flow.abs());
+        dev_with = dev_with.max(with.diagnostics().sealed_loop.as_ref().unwrap().plane_flux_deviation);
+        dev_without = dev_without.max(without.diagnostics().sealed_loop.as_ref().unwrap().plane_flux_deviation);
+        q = q.max(with.diagnostics().sealed_loop.as_ref().unwrap().flow.abs());
     }
     println!("largest |plane flux - Q_loop| over 200 steps: {dev_with:.3e} cm3/s with advection, {dev_without:.3e} without (|Q_loop| up to {q:.3})");
     assert!(dev_with > 1e-6 && dev_with < 1e-2 * q, "with advection: {dev_with} (Q {q})");
@@ -87,7 +87,7 @@ fn a_pressure_head_lowers_the_loop_flow() {
     for dp in ["-20", "0", "20"] {
         let mut c = sim(Scene::fast_loop(), &[("dp", dp)]);
         c.advance_to(0.25).unwrap();
-        mean.push(c.diagnostics().looped.as_ref().unwrap().mean_flow);
+        mean.push(c.diagnostics().sealed_loop.as_ref().unwrap().mean_flow);
     }
     println!("mean Q_loop over 0.25 s at dp = -20, 0, 20: {mean:?}");
     assert!(mean[0] > mean[1] && mean[1] > mean[2], "{mean:?}");
@@ -114,7 +114,7 @@ fn save_restore_is_bit_identical_with_a_baffle_and_a_head() {
         b.step().unwrap();
     }
     assert_eq!(a.save_state(), b.save_state());
-    let (la, lb) = (a.diagnostics().looped.clone().unwrap(), b.diagnostics().looped.clone().unwrap());
+    let (la, lb) = (a.diagnostics().sealed_loop.clone().unwrap(), b.diagnostics().sealed_loop.clone().unwrap());
     assert_eq!(la.flow.to_bits(), lb.flow.to_bits());
     // a state of the open scene does not fit the loop
     let open = sim(Scene::fast(), &[]).save_state();

@@ -3,6 +3,7 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard};
 use tubepump::{Scene, Simulation};
 
 struct Counting;
@@ -25,8 +26,17 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The counter sees every thread: the tests of this binary take turns, so
+/// that none counts another's allocations.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 #[test]
 fn steps_allocate_nothing() {
+    let _turn = one_at_a_time();
     for name in ["fast", "circle"] {
         let mut scene = Scene::builtin(name).unwrap();
         scene.threads = 1;
@@ -43,4 +53,39 @@ fn steps_allocate_nothing() {
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(after - before, 0, "{name}: {} allocations in 5 steps", after - before);
     }
+}
+
+/// Allocations in `steps` steps after one warm-up step.
+fn allocations_in_steps(sim: &mut Simulation, steps: usize) -> usize {
+    sim.step().unwrap();
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    let _ = sim.diagnostics();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn steps_on_two_threads_allocate_nothing() {
+    let _turn = one_at_a_time();
+    // the partitioned loops, the pool and the two-thread spreading
+    let mut scene = Scene::fast();
+    scene.threads = 2;
+    let mut sim = Simulation::new(scene).unwrap();
+    let n = allocations_in_steps(&mut sim, 5);
+    assert_eq!(n, 0, "fast on two threads: {n} allocations in 5 steps");
+}
+
+#[test]
+fn steps_of_the_sealed_loop_allocate_nothing() {
+    let _turn = one_at_a_time();
+    // the baffle's points, the load and the loop's measurements
+    let mut scene = Scene::fast_loop();
+    scene.threads = 1;
+    scene.set("dp", "5").unwrap();
+    let mut sim = Simulation::new(scene).unwrap();
+    let n = allocations_in_steps(&mut sim, 5);
+    assert_eq!(n, 0, "fast_loop: {n} allocations in 5 steps");
+    assert!(sim.diagnostics().sealed_loop.is_some());
 }

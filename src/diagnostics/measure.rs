@@ -1,7 +1,7 @@
 //! The measurements of one step, taken from u^{n+1} after it (METHOD.md 6,
 //! step 6), with the stability guard: sections 7's and 9's diagnostics.
 
-use super::{CycleMarks, Diagnostics, LoopCycle, Mixing, Stations};
+use super::{CycleMarks, Diagnostics, LoopCycle, LoopDiagnostics, Mixing, Stations};
 use crate::diagnostics::{enclosed_volume, wall_displacement};
 use crate::fluid::solver::FieldStats;
 use crate::grid::Grid;
@@ -45,8 +45,8 @@ pub struct Measures {
 /// P^n = sum over pumping points of kappa_t (Z^n - X^n).U w, erg/s, with U the
 /// velocity interpolated at X^n from u^{n+1} (the one that moves the points).
 pub fn pump_power(pumping: Option<&Pumping>, structure: &Structure, velocity: &[[f64; 3]]) -> f64 {
-    // the tube's tether family is the first (tube::build makes it)
-    let (Some(p), Some(t)) = (pumping, structure.tethers.first()) else { return 0.0 };
+    let Some(p) = pumping else { return 0.0 };
+    let t = &structure.tethers[p.family];
     let x = &structure.points;
     let mut power = 0.0;
     for pp in &p.points {
@@ -71,6 +71,68 @@ pub fn plane_flux_deviation(uz: &[f64], nxy: usize, nz: usize, h: f64, q_loop: f
 }
 
 impl Measures {
+    /// The instruments the scene asks for: flux stations along a tube
+    /// (`n_stations` > 0), the tracers' cells (`mixing`), the loop's plane sums
+    /// (a baffle); with the diagnostics at t = 0 and the tracers' initial
+    /// positions.
+    pub fn new(
+        scene: &Scene,
+        grid: &Grid,
+        structure: &Structure,
+        tube: Option<&TubeGeometry>,
+        baffle: Option<&BaffleGeometry>,
+    ) -> (Measures, Diagnostics, Vec<[f64; 3]>) {
+        let stations = match (scene.tube(), tube) {
+            (Some(t), Some(g)) if t.n_stations > 0 => Some(Stations::new(t, grid, g)),
+            _ => None,
+        };
+        let centre_ring = match (scene.pumping(), tube) {
+            (Some(p), Some(g)) => {
+                let z_c = g.z_start + p.pump_center_frac * g.length;
+                (((z_c - g.z_start) / g.ds).round().max(0.0) as usize).min(g.m2 - 1)
+            }
+            (None, Some(g)) => ((0.375 * (g.m2 - 1) as f64).round() as usize).min(g.m2 - 1),
+            _ => 0,
+        };
+        let (mixing, tracers) = match scene.mixing() {
+            Some(part) => {
+                let (m, t) = Mixing::new(scene, part);
+                (Some(m), t)
+            }
+            None => (None, Vec::new()),
+        };
+        let nstations = stations.as_ref().map_or(0, |s| s.z.len());
+        let volume0 = match tube {
+            Some(g) => enclosed_volume(&structure.points, g),
+            None => circle::area(&structure.points),
+        };
+        let diag = Diagnostics {
+            station_z: stations.as_ref().map_or(Vec::new(), |s| s.z.clone()),
+            flux: vec![0.0; nstations],
+            flux_integral: vec![0.0; nstations],
+            mean_flux: vec![0.0; nstations],
+            cycle_mean_flux: vec![0.0; nstations],
+            pumping_flux: vec![0.0; nstations],
+            disc_area: stations.as_ref().map_or(0.0, |s| s.disc_area),
+            volume: volume0,
+            volume0,
+            dt: scene.dt,
+            mixing: mixing.as_ref().map(|_| 0.0),
+            entropy: mixing.as_ref().map(|m| m.s0),
+            sealed_loop: baffle.map(|_| LoopDiagnostics { dp: scene.pressure_head(), ..LoopDiagnostics::default() }),
+            ..Diagnostics::default()
+        };
+        let marks = CycleMarks {
+            last_t: 0.0,
+            last_flux_integral: vec![0.0; nstations],
+            last_work: 0.0,
+            cycle_index: 0,
+            sealed_loop: baffle.map(|_| LoopCycle::fresh(0.0, 0.0)),
+        };
+        let plane_sums = if baffle.is_some() { vec![0.0; grid.nz] } else { Vec::new() };
+        (Measures { stations, mixing, centre_ring, marks, plane_sums }, diag, tracers)
+    }
+
     /// Section 7's and 9's diagnostics after a step, and the stability guard
     /// (finite fields, CFL): `d` from u^{n+1} (METHOD.md 6, step 6).
     pub fn after_step(&mut self, d: &mut Diagnostics, s: &StepView, dt: f64, stats: FieldStats) -> Result<(), Error> {
@@ -100,7 +162,7 @@ impl Measures {
         d.mean_uz = sum_uz / n as f64;
         d.advection_force_z = advection_force_z;
         d.wall_force_z = s.force.iter().zip(&s.structure.weight).map(|(f, w)| f[2] * w).sum();
-        if let (Some(b), Some(l)) = (s.baffle, d.looped.as_mut()) {
+        if let (Some(b), Some(l)) = (s.baffle, d.sealed_loop.as_mut()) {
             let r = b.range();
             l.baffle_force_z = s.force[r.clone()].iter().zip(&s.structure.weight[r]).map(|(f, w)| f[2] * w).sum();
         }
@@ -118,7 +180,7 @@ impl Measures {
                 d.pumping_flux[q] = d.flux[q] - d.mean_uz * st.disc_area;
             }
         }
-        if let (Some(b), Some(l), Some(lc)) = (s.baffle, d.looped.as_mut(), self.marks.looped.as_mut()) {
+        if let (Some(b), Some(l), Some(lc)) = (s.baffle, d.sealed_loop.as_mut(), self.marks.sealed_loop.as_mut()) {
             // METHOD.md 9: Q_loop = Lx Ly mean(u_z), integrated like the station fluxes
             l.dp = s.pressure_head;
             l.flow = s.grid.lx * s.grid.ly * d.mean_uz;
@@ -134,7 +196,7 @@ impl Measures {
         // floor(phase + 1e-9) increased (t = 0 counts as the first)
         let cycle = (s.phase + 1e-9).floor() as i64;
         if cycle > self.marks.cycle_index {
-            if let (Some(l), Some(lc)) = (d.looped.as_mut(), self.marks.looped.as_mut()) {
+            if let (Some(l), Some(lc)) = (d.sealed_loop.as_mut(), self.marks.sealed_loop.as_mut()) {
                 let span = d.t - self.marks.last_t;
                 l.cycle_flow = (l.flow_integral - lc.last_flow_integral) / span;
                 l.cycle_hydraulic_work = l.hydraulic_work - lc.last_hydraulic_work;

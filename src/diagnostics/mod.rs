@@ -87,8 +87,10 @@ pub struct Diagnostics {
     pub mixing: Option<f64>,
     /// Shannon entropy S of the tracers, when tracers are on
     pub entropy: Option<f64>,
-    /// the sealed loop (METHOD.md 9), when the scene has a baffle
-    pub looped: Option<LoopDiagnostics>,
+    /// the sealed loop (METHOD.md 9), when the scene has a baffle (the key
+    /// `looped` in the state's JSON)
+    #[serde(rename = "looped")]
+    pub sealed_loop: Option<LoopDiagnostics>,
 }
 
 /// The sealed loop's measurements (METHOD.md section 9), from u^{n+1}.
@@ -170,15 +172,17 @@ impl LoopCycle {
     }
 }
 
-/// Flux integrals, work and time at the last two cycle boundaries
-/// (steps at which floor(phase + 1e-9) increased); t = 0 counts as one.
+/// Flux integrals, work and time at the last cycle boundary (the last step at
+/// which floor(phase + 1e-9) increased; t = 0 counts as one), where the cycle
+/// now running began.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct CycleMarks {
     pub last_t: f64,
     pub last_flux_integral: Vec<f64>,
     pub last_work: f64,
     pub cycle_index: i64,
-    /// the sealed loop's current cycle, when there is a baffle
-    #[serde(default)]
-    pub looped: Option<LoopCycle>,
+    /// the sealed loop's current cycle, when there is a baffle (the key
+    /// `looped` in the state's JSON)
+    #[serde(default, rename = "looped")]
+    pub sealed_loop: Option<LoopCycle>,
 }

@@ -23,8 +23,8 @@ pub struct ForceDensity {
 /// start at the same offset within a 4 KiB page, so the spreading's
 /// read-modify-write of f_y right after the one of f_x at the same node looks
 /// to the processor like a read of the store just made (4K aliasing) and
-/// waits for it; 1280 and 2560 bytes apart, the three never collide.
-/// (Measured: the spreading of the paper scene, one thread, 1.55 -> 0.63 ms.)
+/// waits for it; 1280 and 2560 bytes apart, the three never collide
+/// (docs/performance.md, "Numbers behind the code").
 const GAP: usize = 160; // a multiple of 8: the components stay line-aligned
 
 impl ForceDensity {
@@ -36,8 +36,8 @@ impl ForceDensity {
         // only 16-byte aligned), so with Nz a multiple of 8 the spreading's
         // blocks of 4 z planes of one colour never share a cache line: two
         // threads spreading neighbouring blocks would otherwise pass the
-        // lines at their boundary back and forth (measured: two threads were
-        // no faster than one).
+        // lines at their boundary back and forth (docs/performance.md,
+        // "Numbers behind the code").
         let shift = (64 - data.as_ptr() as usize % 64) % 64 / 8;
         let offset = [shift, shift + n + GAP, shift + 2 * (n + GAP)];
         ForceDensity { data, offset, len: n, marked: (0..grid.nx * grid.ny).map(|_| AtomicBool::new(false)).collect() }
@@ -60,7 +60,7 @@ impl ForceDensity {
     }
 
     /// The components to write from the parts of a partitioned loop, and the marks.
-    pub(crate) fn shared(&mut self) -> ([Shared<f64>; 3], &[AtomicBool]) {
+    pub(crate) fn shared(&mut self) -> ([Shared<'_, f64>; 3], &[AtomicBool]) {
         let (len, offset) = (self.len, self.offset);
         let (a, rest) = self.data.split_at_mut(offset[1]);
         let (b, c) = rest.split_at_mut(offset[2] - offset[1]);

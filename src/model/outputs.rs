@@ -15,8 +15,8 @@ pub(super) struct View<'a> {
 
 impl View<'_> {
     /// A loop diagnostic, 0 where the scene has no baffle (outputs stay finite).
-    fn looped(&self, f: impl Fn(&crate::diagnostics::LoopDiagnostics) -> f64) -> f64 {
-        self.sim.diagnostics().looped.as_ref().map_or(0.0, f)
+    fn sealed_loop(&self, f: impl Fn(&crate::diagnostics::LoopDiagnostics) -> f64) -> f64 {
+        self.sim.diagnostics().sealed_loop.as_ref().map_or(0.0, f)
     }
 }
 
@@ -157,39 +157,39 @@ impl Outputs for View<'_> {
 
     // the sealed loop (docs/method.md 9): 0 on a scene without a baffle
     fn loop_flow(&self) -> f64 {
-        self.looped(|l| l.flow)
+        self.sealed_loop(|l| l.flow)
     }
     fn mean_loop_flow(&self) -> f64 {
-        self.looped(|l| l.mean_flow)
+        self.sealed_loop(|l| l.mean_flow)
     }
     fn cycle_loop_flow(&self) -> f64 {
-        self.looped(|l| l.cycle_flow)
+        self.sealed_loop(|l| l.cycle_flow)
     }
     fn cycle_max_loop_flow(&self) -> f64 {
-        self.looped(|l| l.cycle_max_flow)
+        self.sealed_loop(|l| l.cycle_max_flow)
     }
     fn cycle_min_loop_flow(&self) -> f64 {
-        self.looped(|l| l.cycle_min_flow)
+        self.sealed_loop(|l| l.cycle_min_flow)
     }
     fn cycle_pulsatility_index(&self) -> f64 {
-        self.looped(|l| l.cycle_pulsatility)
+        self.sealed_loop(|l| l.cycle_pulsatility)
     }
     fn cycle_reverse_fraction(&self) -> f64 {
-        self.looped(|l| l.cycle_reverse_fraction)
+        self.sealed_loop(|l| l.cycle_reverse_fraction)
     }
     fn hydraulic_power(&self) -> f64 {
-        self.looped(|l| l.hydraulic_power)
+        self.sealed_loop(|l| l.hydraulic_power)
     }
     fn cycle_hydraulic_work(&self) -> f64 {
-        self.looped(|l| l.cycle_hydraulic_work)
+        self.sealed_loop(|l| l.cycle_hydraulic_work)
     }
     fn baffle_displacement(&self) -> f64 {
-        self.looped(|l| l.baffle_dz_mean)
+        self.sealed_loop(|l| l.baffle_dz_mean)
     }
     fn baffle_displacement_min(&self) -> f64 {
-        self.looped(|l| l.baffle_dz_min)
+        self.sealed_loop(|l| l.baffle_dz_min)
     }
     fn baffle_displacement_max(&self) -> f64 {
-        self.looped(|l| l.baffle_dz_max)
+        self.sealed_loop(|l| l.baffle_dz_max)
     }
 }

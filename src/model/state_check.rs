@@ -179,7 +179,7 @@ fn check_diagnostics(d: &Diagnostics) -> Result<(), String> {
         u_rms,
         mixing,
         entropy,
-        looped,
+        sealed_loop,
     } = d;
     let scalars = [
         t,
@@ -204,7 +204,7 @@ fn check_diagnostics(d: &Diagnostics) -> Result<(), String> {
         u_rms,
     ];
     all_finite("diagnostics", scalars.into_iter().copied().chain(mixing.iter().copied()).chain(entropy.iter().copied()))?;
-    if let Some(l) = looped {
+    if let Some(l) = sealed_loop {
         let LoopDiagnostics {
             dp,
             flow,
@@ -267,9 +267,10 @@ fn check_diagnostics(d: &Diagnostics) -> Result<(), String> {
 }
 
 fn check_marks(m: &CycleMarks, stations: usize) -> Result<(), String> {
-    let CycleMarks { last_t, last_flux_integral, last_work, cycle_index: _, looped } = m;
+    let CycleMarks { last_t, last_flux_integral, last_work, cycle_index: _, sealed_loop } = m;
     all_finite("cycle marks", [*last_t, *last_work].into_iter().chain(last_flux_integral.iter().copied()))?;
-    if let Some(LoopCycle { last_flow_integral, last_hydraulic_work, max_flow, min_flow, reverse_time, started: _ }) = looped {
+    if let Some(LoopCycle { last_flow_integral, last_hydraulic_work, max_flow, min_flow, reverse_time, started: _ }) = sealed_loop
+    {
         all_finite("loop cycle marks", [*last_flow_integral, *last_hydraulic_work, *max_flow, *min_flow, *reverse_time])?;
     }
     if last_flux_integral.len() != stations {

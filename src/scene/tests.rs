@@ -172,7 +172,7 @@ fn aliases_and_grid_changes_are_taken() {
 
 #[test]
 fn every_refinement_factor_builds_or_says_why_not() {
-    // 0.3 used to fail on Lz/Nz (Nz rounded on its own), 0.25 on R
+    // 0.3: Nz from Lz over the new spacing, not rounded on its own; 0.25: the R bound
     let p = Scene::paper().refined(0.3).unwrap();
     assert_eq!((p.nx, p.ny, p.nz), (10, 10, 80));
     assert!((p.spacing() - 0.4).abs() < 1e-15);

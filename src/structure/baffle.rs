@@ -6,7 +6,7 @@
 //! has no other force term.
 
 use super::terms::{Structure, Tethers};
-use crate::scene::{BafflePart, Scene};
+use crate::scene::{BafflePart, Part, Scene};
 
 /// Where the baffle's points are in the structure.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,7 +45,7 @@ pub fn append(structure: &mut Structure, s: &Scene, b: &BafflePart) -> BaffleGeo
     structure.initial.extend_from_slice(&x0);
     structure.weight.extend(std::iter::repeat_n(hh * hh, count));
     structure.tethers.push(Tethers {
-        name: "baffle".into(),
+        name: BafflePart::NAME.into(),
         stiffness: b.kappa_bf,
         points: (first as u32..(first + count) as u32).collect(),
         target: x0,

@@ -99,18 +99,13 @@ impl Structure {
         self.points.is_empty()
     }
 
-    /// The tether family of a part, by name.
-    pub fn tethers_of(&self, name: &str) -> Option<&Tethers> {
-        self.tethers.iter().find(|t| t.name == name)
+    /// The index in `tethers` of a part's tether family, by name.
+    pub fn tether_family(&self, name: &str) -> Option<usize> {
+        self.tethers.iter().position(|t| t.name == name)
     }
 
-    pub fn tethers_of_mut(&mut self, name: &str) -> Option<&mut Tethers> {
-        self.tethers.iter_mut().find(|t| t.name == name)
-    }
-
-    /// Adds minus the energy gradient of every term, divided by the point's weight,
-    /// to `force` (force density on the wall, dyne/cm^2), at positions `x`.
-    /// `force` is overwritten.
+    /// Sets `force` (force density on the wall, dyne/cm^2) to minus the energy
+    /// gradient of every term at positions `x`, divided by the point's weight.
     pub fn compute_forces(&self, x: &[[f64; 3]], force: &mut [[f64; 3]]) {
         for f in force.iter_mut() {
             *f = [0.0; 3];

@@ -3,7 +3,7 @@
 //! bending families and a tether on every point.
 
 use super::terms::{Bend, BendingFamily, Spring, SpringFamily, SpringLaw, Structure, Tethers};
-use crate::scene::{BendingRest, Scene, TubePart};
+use crate::scene::{BendingRest, Part, Scene, TubePart};
 use std::f64::consts::PI;
 
 /// Where the tube's points sit, for the pumping and the diagnostics.
@@ -144,7 +144,7 @@ pub fn build(s: &Scene, t: &TubePart) -> (Structure, TubeGeometry) {
     // Every point is tethered; non-pumping targets stay at X0, which holds the ends.
     let tethers = (t.kappa_t != 0.0)
         .then(|| Tethers {
-            name: "tube".into(),
+            name: TubePart::NAME.into(),
             stiffness: t.kappa_t,
             points: (0..x0.len() as u32).collect(),
             target: x0.clone(),

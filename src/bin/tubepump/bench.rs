@@ -66,9 +66,9 @@ pub struct BenchResult {
     pub fftw_ms: Vec<f64>,
     /// why there is no FFTW timing
     pub fftw_note: Option<String>,
-    /// mean wall time per timed step of each phase (`tubepump::phases::PHASES`), ms
-    #[serde(default)]
-    pub phase_ms: Vec<f64>,
+    /// mean wall time per timed step of each stage (`tubepump::stages::STAGES`), ms
+    #[serde(default, alias = "phase_ms")]
+    pub stage_ms: Vec<f64>,
 }
 
 /// The median (mean of the two middle values for an even count); `None` if empty.
@@ -117,13 +117,13 @@ pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
         sim.step().map_err(|e| e.to_string())?;
     }
     let mut step_ms = Vec::with_capacity(a.steps as usize);
-    sim.reset_phase_times();
+    sim.reset_stage_times();
     for _ in 0..a.steps {
         let t = Instant::now();
         sim.step().map_err(|e| e.to_string())?;
         step_ms.push(1e3 * t.elapsed().as_secs_f64());
     }
-    let phase_ms = sim.phase_times().ms_per_step().to_vec();
+    let stage_ms = sim.stage_times().ms_per_step().to_vec();
     // Before the transforms: the core allocates a sink for them on first use,
     // which a run does not have.
     let peak_rss_kib = peak_rss_kib();
@@ -155,7 +155,7 @@ pub fn bench_one(a: BenchOneArgs) -> Result<(), String> {
         peak_rss_kib,
         fftw_ms,
         fftw_note,
-        phase_ms,
+        stage_ms,
     };
     println!("{}", serde_json::to_string(&r).map_err(|e| e.to_string())?);
     Ok(())
@@ -253,20 +253,20 @@ pub fn table_row(r: &BenchResult) -> String {
     )
 }
 
-/// The header of the breakdown table: one column per phase of the step.
-pub fn phase_header() -> String {
-    let names = tubepump::phases::PHASES;
+/// The header of the breakdown table: one column per stage of the step.
+pub fn stage_header() -> String {
+    let names = tubepump::stages::STAGES;
     let cols: Vec<String> = names.iter().map(|n| format!("{n} [ms]")).collect();
     format!(
-        "| scene | grid | threads | {} | sum of phases [ms] |\n|---|---|---:|{}---:|",
+        "| scene | grid | threads | {} | sum of stages [ms] |\n|---|---|---:|{}---:|",
         cols.join(" | "),
         "---:|".repeat(names.len())
     )
 }
 
-/// One row of the breakdown: mean ms per step of each phase.
-pub fn phase_row(r: &BenchResult) -> String {
-    let cols: Vec<String> = r.phase_ms.iter().map(|&x| ms(x)).collect();
+/// One row of the breakdown: mean ms per step of each stage.
+pub fn stage_row(r: &BenchResult) -> String {
+    let cols: Vec<String> = r.stage_ms.iter().map(|&x| ms(x)).collect();
     format!(
         "| {} | {}x{}x{} | {} | {} | {} |",
         r.scene,
@@ -275,7 +275,7 @@ pub fn phase_row(r: &BenchResult) -> String {
         r.grid[2],
         r.threads,
         cols.join(" | "),
-        ms(r.phase_ms.iter().sum())
+        ms(r.stage_ms.iter().sum())
     )
 }
 
@@ -355,14 +355,14 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
             }
         }
     }
-    let with_phases: Vec<&BenchResult> = results.iter().filter(|r| r.phase_ms.len() == tubepump::phases::PHASES.len()).collect();
-    if !with_phases.is_empty() {
+    let with_stages: Vec<&BenchResult> = results.iter().filter(|r| r.stage_ms.len() == tubepump::stages::STAGES.len()).collect();
+    if !with_stages.is_empty() {
         println!(
-            "\nWhere a step goes: mean wall time per timed step of each phase (METHOD.md section 6; the fluid step in three)\n"
+            "\nWhere a step goes: mean wall time per timed step of each stage (METHOD.md section 6; the fluid step in three)\n"
         );
-        println!("{}", phase_header());
-        for r in with_phases {
-            println!("{}", phase_row(r));
+        println!("{}", stage_header());
+        for r in with_stages {
+            println!("{}", stage_row(r));
         }
     }
     println!("\nload average after: {}", load_average());
@@ -408,7 +408,7 @@ mod tests {
             peak_rss_kib: Some(20480),
             fftw_ms: vec![],
             fftw_note: Some("n/a (build with --features fftw)".into()),
-            phase_ms: vec![0.5; tubepump::phases::PHASES.len()],
+            stage_ms: vec![0.5; tubepump::stages::STAGES.len()],
         };
         let row = table_row(&r);
         let header_cols = TABLE_HEADER.lines().next().unwrap().matches('|').count();
@@ -419,10 +419,10 @@ mod tests {
         let full = BenchResult { transforms_ms: vec![4.0], fftw_ms: vec![2.0], ..r };
         let row = table_row(&full);
         assert!(row.contains("| 4.00 | 0.36 |") && row.ends_with("| 2.00 | 2.00 |"), "{row}");
-        // the breakdown: a column per phase, and their sum
-        let phases = phase_row(&full);
-        assert_eq!(phases.matches('|').count(), phase_header().lines().next().unwrap().matches('|').count(), "{phases}");
-        assert!(phases.ends_with("| 3.50 |"), "{phases}");
+        // the breakdown: a column per stage, and their sum
+        let stages = stage_row(&full);
+        assert_eq!(stages.matches('|').count(), stage_header().lines().next().unwrap().matches('|').count(), "{stages}");
+        assert!(stages.ends_with("| 3.50 |"), "{stages}");
     }
 
     #[cfg(feature = "fftw")]

@@ -24,22 +24,22 @@
 mod projection;
 mod rhs;
 mod stats;
-mod transforms;
 #[cfg(test)]
 mod tests;
+mod transforms;
 
 pub use stats::FieldStats;
 
 use super::force::ForceDensity;
 use super::symbols::Symbols;
 use crate::grid::Grid;
-use crate::phases::{Laps, PhaseTimes};
-use projection::Division;
-use stats::LineStats;
 use crate::scene::{Advection, Scheme};
+use crate::stages::{Laps, Stage, StageTimes};
+use projection::Division;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
+use stats::LineStats;
 use std::sync::Arc;
 
 /// z lines transformed together before their spectra are written out transposed.
@@ -139,16 +139,17 @@ impl FluidSolver {
     /// which it consumes: `force` is left zero and unmarked, ready for the next
     /// spreading. Only its marked lines are read.
     pub fn step(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64) -> FieldStats {
-        let mut clock = PhaseTimes::default();
+        let mut clock = StageTimes::default();
         self.step_timed(u, force, dt, &mut clock)
     }
 
-    /// As [`FluidSolver::step`], charging its three parts to phases 2-4 of `times`.
-    pub fn step_timed(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64, times: &mut PhaseTimes) -> FieldStats {
+    /// As [`FluidSolver::step`], charging its three stages (`RhsZ`,
+    /// `PlanesProjection`, `InverseZ`) to `times`.
+    pub fn step_timed(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64, times: &mut StageTimes) -> FieldStats {
         let mut laps = Laps::start();
         let rho_dt = self.rho / dt;
         self.forward_rhs(u, force, rho_dt);
-        laps.lap(times, 2);
+        laps.lap(times, Stage::RhsZ);
         let advection_force_z = self.advection_force_z();
         self.add_uniform();
         let division = Division { rho_dt, mu: self.mu, norm: 1.0 / self.grid.len() as f64 };
@@ -164,9 +165,9 @@ impl FluidSolver {
                 self.transform_xy(c, false);
             }
         }
-        laps.lap(times, 3);
+        laps.lap(times, Stage::PlanesProjection);
         let stats = FieldStats { advection_force_z, ..self.inverse_all(u, true) };
-        laps.lap(times, 4);
+        laps.lap(times, Stage::InverseZ);
         stats
     }
 

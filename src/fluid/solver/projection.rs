@@ -62,7 +62,7 @@ impl FluidSolver {
         let (nx, ny, nzc) = (self.grid.nx, self.grid.ny, self.nzc);
         let nparts = self.scratch.len();
         let s = &self.symbols;
-        let sp = [Shared::new(&mut self.spec[0]), Shared::new(&mut self.spec[1]), Shared::new(&mut self.spec[2])];
+        let sp = Shared::each(&mut self.spec);
         each_part(&mut self.scratch, |t, _| {
             for k in range(nzc, nparts, t) {
                 let plane = k * nx * ny..(k + 1) * nx * ny;

@@ -61,7 +61,7 @@ impl FluidSolver {
     pub(super) fn inverse_all(&mut self, u: &mut [Vec<f64>; 3], with_stats: bool) -> FieldStats {
         let (nxy, nz, nzc) = (self.grid.nx * self.grid.ny, self.grid.nz, self.nzc);
         let nparts = self.scratch.len();
-        let out = [Shared::new(&mut u[0]), Shared::new(&mut u[1]), Shared::new(&mut u[2])];
+        let out = Shared::each(u);
         let stats = Shared::new(&mut self.line_stats);
         let c2r = &self.c2r;
         let spec_ro: [&[Complex64]; 3] = [&self.spec[0], &self.spec[1], &self.spec[2]];
@@ -112,7 +112,7 @@ impl FluidSolver {
         let nparts = self.scratch.len();
         let plane_len = nx * ny;
         let s = &self.symbols;
-        let sp = [Shared::new(&mut self.spec[0]), Shared::new(&mut self.spec[1]), Shared::new(&mut self.spec[2])];
+        let sp = Shared::each(&mut self.spec);
         let (fy, fx, iy, ix) = (&self.fft_y, &self.fft_x, &self.ifft_y, &self.ifft_x);
         each_part(&mut self.scratch, |t, p| {
             for k in range(nzc, nparts, t) {
@@ -257,7 +257,7 @@ fn xy_inverse(
 /// up to 16 KiB (the paper grid's 32 x 32) stays in L1 and goes straight
 /// through; a larger one in blocks of 8 x 8 values: unblocked, a 64 x 64
 /// plane's columns are written 1 KiB apart, 64 lines that fall in 4 of L1's
-/// 64 sets, which hold 48 (measured: 64x64x512 -8%, paper +3% if blocked).
+/// 64 sets, which hold 48 (docs/performance.md, "Numbers behind the code").
 #[inline]
 fn transpose(a: &[Complex64], out: &mut [Complex64], rows: usize, cols: usize) {
     assert!(a.len() == rows * cols && out.len() == rows * cols);
