@@ -1,12 +1,12 @@
 //! The regularised 4-point delta function, its stencils, spreading and
-//! interpolation (METHOD.md section 2).
+//! interpolation (docs/method.md 2).
 
 use crate::fluid::force::ForceDensity;
 use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, Shared};
 use rayon::prelude::*;
 
-/// Peskin's 4-point kernel phi(r), r in units of h, as METHOD.md 2 writes it:
+/// Peskin's 4-point kernel phi(r), r in units of h, as docs/method.md 2 writes it:
 /// the reference the stencils' weights are tested against (they evaluate the
 /// same function at four offsets with one square root, see `axis`).
 #[inline]

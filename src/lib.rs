@@ -1,6 +1,6 @@
 //! tubepump: valveless (Liebau) pumping in an open elastic tube immersed in a
 //! viscous fluid, by the volume-conserved immersed boundary method
-//! (`shared/METHOD.md` is the spec; section numbers below refer to it).
+//! (`docs/method.md` is the method; section numbers below refer to it).
 //!
 //! The core (scene to simulation) knows nothing of FMI; `model` binds it to the
 //! variable table of `modelDescription/modelDescription.xml` and `fmi` exports

@@ -1,4 +1,4 @@
-//! Targets of the pumping section from the integrated phase (METHOD.md section 5,
+//! Targets of the pumping section from the integrated phase (docs/method.md 5,
 //! paper eqs. 2.13-2.16 reconstructed).
 
 use crate::scene::{Part, PumpingKind, PumpingPart, Scene, TubePart};

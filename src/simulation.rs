@@ -1,4 +1,4 @@
-//! The time step in METHOD.md section 6's order and the whole state. The
+//! The time step in docs/method.md 6's order and the whole state. The
 //! stability guard is the measurements' (`diagnostics/measure.rs`); each part
 //! of the simulation is built by its own module from the scene.
 
@@ -34,7 +34,7 @@ pub struct Simulation {
     tube: Option<TubeGeometry>,
     baffle: Option<BaffleGeometry>,
     pumping: Option<Pumping>,
-    /// the instruments of METHOD.md 7 and 9 and what they keep between steps
+    /// the instruments of docs/method.md 7 and 9 and what they keep between steps
     measures: Measures,
     tracers: Vec<[f64; 3]>,
     // scratch of the step
@@ -175,7 +175,7 @@ impl Simulation {
         self.spreader.spread(&self.grid, &self.stencils, &self.force, &self.structure.weight, &mut self.f);
         laps.lap(&mut self.stage_times, Stage::Spreading);
         // (4) fluid step to u^{n+1}, with the load -(dp/Lz) e_z on every node
-        // added after the spreading (METHOD.md 9)
+        // added after the spreading (docs/method.md 9)
         self.solver.body_force = [0.0, 0.0, -self.pressure_head / self.grid.lz];
         let stats = self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.stage_times);
         laps = Laps::start();
@@ -268,7 +268,7 @@ impl Simulation {
         Ok(())
     }
 
-    /// The pressure head the pump works against, dyne/cm^2 (METHOD.md 9).
+    /// The pressure head the pump works against, dyne/cm^2 (docs/method.md 9).
     pub fn pressure_head(&self) -> f64 {
         self.pressure_head
     }

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-/// The stages of the step: METHOD.md section 6's, the fluid step split in three.
+/// The stages of the step: docs/method.md 6's, the fluid step split in three.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// (1)-(2) the targets, the forces and the delta stencils

@@ -1,4 +1,4 @@
-//! The measurements of one step, taken from u^{n+1} after it (METHOD.md 6,
+//! The measurements of one step, taken from u^{n+1} after it (docs/method.md 6,
 //! step 6), with the stability guard: sections 7's and 9's diagnostics.
 
 use super::{CycleMarks, Diagnostics, LoopCycle, LoopDiagnostics, Mixing, Stations};
@@ -134,7 +134,7 @@ impl Measures {
     }
 
     /// Section 7's and 9's diagnostics after a step, and the stability guard
-    /// (finite fields, CFL): `d` from u^{n+1} (METHOD.md 6, step 6).
+    /// (finite fields, CFL): `d` from u^{n+1} (docs/method.md 6, step 6).
     pub fn after_step(&mut self, d: &mut Diagnostics, s: &StepView, dt: f64, stats: FieldStats) -> Result<(), Error> {
         let h = s.grid.h;
         let n = s.grid.len();
@@ -181,7 +181,7 @@ impl Measures {
             }
         }
         if let (Some(b), Some(l), Some(lc)) = (s.baffle, d.sealed_loop.as_mut(), self.marks.sealed_loop.as_mut()) {
-            // METHOD.md 9: Q_loop = Lx Ly mean(u_z), integrated like the station fluxes
+            // docs/method.md 9: Q_loop = Lx Ly mean(u_z), integrated like the station fluxes
             l.dp = s.pressure_head;
             l.flow = s.grid.lx * s.grid.ly * d.mean_uz;
             l.flow_integral += dt * l.flow;

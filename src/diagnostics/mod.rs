@@ -1,4 +1,4 @@
-//! What is measured (METHOD.md sections 7 and 9): every measurement of the core
+//! What is measured (docs/method.md 7 and 9): every measurement of the core
 //! lives here. The diagnostics' types (this file); the flux stations
 //! (`stations.rs`), the wall's displacement and enclosed volume (`volume.rs`),
 //! the tracers' mixing (`mixing.rs`), and the step that takes them all from
@@ -53,7 +53,7 @@ pub struct Diagnostics {
     /// the elastic terms sum to zero), dyne
     pub wall_force_z: f64,
     /// z momentum per time the advection term added in the last step (upwind
-    /// does not conserve momentum; METHOD.md section 3), dyne
+    /// does not conserve momentum; docs/method.md 3), dyne
     pub advection_force_z: f64,
     /// time integral of wall_force_z (right-endpoint rule), dyne s
     pub wall_impulse_z: f64,
@@ -87,13 +87,13 @@ pub struct Diagnostics {
     pub mixing: Option<f64>,
     /// Shannon entropy S of the tracers, when tracers are on
     pub entropy: Option<f64>,
-    /// the sealed loop (METHOD.md 9), when the scene has a baffle (the key
+    /// the sealed loop (docs/method.md 9), when the scene has a baffle (the key
     /// `looped` in the state's JSON)
     #[serde(rename = "looped")]
     pub sealed_loop: Option<LoopDiagnostics>,
 }
 
-/// The sealed loop's measurements (METHOD.md section 9), from u^{n+1}.
+/// The sealed loop's measurements (docs/method.md 9), from u^{n+1}.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct LoopDiagnostics {
     /// pressure head of the last step, dyne/cm^2

@@ -71,7 +71,7 @@ impl Scene {
         }
     }
 
-    /// `s` sealed into a loop (METHOD.md section 9): the baffle (kappa_bf 4e5),
+    /// `s` sealed into a loop (docs/method.md 9): the baffle (kappa_bf 4e5),
     /// a load at dp = 0 and momentum-conserving advection.
     fn sealed(s: Scene, name: &str) -> Scene {
         Scene {
@@ -88,7 +88,7 @@ impl Scene {
     }
 
     /// `fast` in the sealed loop at dt = 0.0005 (the stiff baffle's tethers blow
-    /// up at 0.004): for tests and demos; its flows are qualitative (METHOD.md 9).
+    /// up at 0.004): for tests and demos; its flows are qualitative (docs/method.md 9).
     pub fn fast_loop() -> Scene {
         Scene { dt: 0.0005, ..Scene::sealed(Scene::fast(), "fast_loop") }
     }

@@ -1,5 +1,5 @@
-//! Bounds on every size a scene may ask for, and on the memory it needs
-//! (issue 9, item 1). A simulation lives in someone else's process (the FMU):
+//! Bounds on every size a scene may ask for, and on the memory it needs. A
+//! simulation lives in someone else's process (the FMU):
 //! an allocation that fails aborts that process and cannot be caught, so every
 //! size is checked, with overflow-checked products, before anything is
 //! allocated, and the memory a scene needs is estimated and held against a

@@ -1,9 +1,9 @@
-//! The scene: one serialisable description of a run (METHOD.md section 8).
+//! The scene: one serialisable description of a run (docs/method.md 8).
 //!
 //! A scene is the box, the grid, the fluid and the run control, plus the parts
 //! it is made of (`parts.rs`): the tube or the circle, and optionally the
 //! pumping, the baffle and the load (section 9), the mixing tracers. Its JSON is
-//! flat, with METHOD.md's key names (those of the independent reference
+//! flat, with docs/method.md's key names (those of the independent reference
 //! implementation), and holds the keys of its parts and no others; a key that
 //! belongs to no part of the scene is refused with a message naming the scene's
 //! parts. The forcing keys `f`, `a`, `d` also answer to `frequency`,
@@ -42,7 +42,7 @@ pub enum StructureKind {
     Circle,
 }
 
-/// Discrete gradient/divergence (METHOD.md section 3).
+/// Discrete gradient/divergence (docs/method.md 3).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Scheme {
@@ -53,7 +53,7 @@ pub enum Scheme {
     VolumeConserved,
 }
 
-/// Convective term of the momentum equation (METHOD.md section 3).
+/// Convective term of the momentum equation (docs/method.md 3).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case", from = "AdvectionRepr")]
 pub enum Advection {
@@ -102,7 +102,7 @@ fn default_cfl_limit() -> f64 {
 pub struct Scene {
     pub name: String,
 
-    // --- periodic box and grid (METHOD.md section 1) ---
+    // --- periodic box and grid (docs/method.md 1) ---
     /// cm
     #[serde(rename = "Lx")]
     pub lx: f64,

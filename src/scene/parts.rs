@@ -1,6 +1,6 @@
 //! The parts a scene is made of: the tube or the circle, the pumping, the
 //! baffle, the load, the mixing tracers. Each part holds its own keys
-//! (METHOD.md's names); a scene's JSON holds the keys of its parts and no
+//! (docs/method.md's names); a scene's JSON holds the keys of its parts and no
 //! others. A part's keys that a JSON scene leaves out take the defaults below
 //! (the `paper` scene's values). Each part says here, in its [`Part`] impl,
 //! its name, how a JSON scene switches it on and where [`Parts`] keeps it; the
@@ -45,7 +45,7 @@ pub trait Part: Serialize + DeserializeOwned + Default + 'static {
     fn of_mut(p: &mut Parts) -> &mut Option<Self>;
 }
 
-/// Rest second difference of the bending triples (METHOD.md section 4).
+/// Rest second difference of the bending triples (docs/method.md 4).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum BendingRest {
@@ -55,7 +55,7 @@ pub enum BendingRest {
     Straight,
 }
 
-/// Target motion of the pumping section (METHOD.md section 5).
+/// Target motion of the pumping section (docs/method.md 5).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum PumpingKind {
@@ -67,7 +67,7 @@ pub enum PumpingKind {
     Off,
 }
 
-/// The open elastic tube (METHOD.md section 4) and its flux stations (section 7).
+/// The open elastic tube (docs/method.md 4) and its flux stations (section 7).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct TubePart {
@@ -124,7 +124,7 @@ impl Part for TubePart {
     }
 }
 
-/// The 2-D tensioned circle of the paper's Fig. 2 (METHOD.md section 8).
+/// The 2-D tensioned circle of the paper's Fig. 2 (docs/method.md 8).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct CirclePart {
@@ -155,7 +155,7 @@ impl Part for CirclePart {
     }
 }
 
-/// The squeezed section's targets (METHOD.md section 5).
+/// The squeezed section's targets (docs/method.md 5).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct PumpingPart {
@@ -202,7 +202,7 @@ impl Part for PumpingPart {
     }
 }
 
-/// The baffle that seals the box's cross-section around the tube (METHOD.md
+/// The baffle that seals the box's cross-section around the tube (docs/method.md
 /// section 9): the box becomes a closed loop through the tube.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -213,7 +213,7 @@ pub struct BafflePart {
     pub z_b: Option<f64>,
 }
 
-/// METHOD.md 9: 4e5 acts as the rigid wall to within 2% on `paper_loop`.
+/// docs/method.md 9: 4e5 acts as the rigid wall to within 2% on `paper_loop`.
 pub const KAPPA_BF_DEFAULT: f64 = 4e5;
 
 impl Default for BafflePart {
@@ -234,7 +234,7 @@ impl Part for BafflePart {
     }
 }
 
-/// The pressure head the pump works against (METHOD.md section 9): a uniform
+/// The pressure head the pump works against (docs/method.md 9): a uniform
 /// body force -(dp/Lz) e_z on every node. Needs the baffle.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -256,7 +256,7 @@ impl Part for LoadPart {
     }
 }
 
-/// Tracers and the mixing entropy (METHOD.md section 7).
+/// Tracers and the mixing entropy (docs/method.md 7).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct MixingPart {

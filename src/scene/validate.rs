@@ -6,8 +6,8 @@ use crate::error::Error;
 use crate::forcing::Forcing;
 
 impl Scene {
-    /// Checks every value against its allowed range (issue 2, item 7), and the
-    /// sizes against [`Limits`] (issue 9, item 1).
+    /// Checks every value against its allowed range, and the sizes against
+    /// [`Limits`].
     pub fn validate(&self) -> Result<(), Error> {
         let finite = |k: &str, v: f64| -> Result<(), Error> {
             if v.is_finite() {
@@ -178,7 +178,7 @@ impl Scene {
 
     /// The largest pressure head a scene takes, dyne/cm^2 (about 150 mmHg:
     /// arterial pressures, which a circulation model may hand the pump; the
-    /// pump itself makes some 40 dyne/cm^2, METHOD.md 9).
+    /// pump itself makes some 40 dyne/cm^2, docs/method.md 9).
     pub const MAX_PRESSURE_HEAD: f64 = 2e4;
 
     /// Checks a pressure head (dyne/cm^2): finite, within +-MAX_PRESSURE_HEAD,

@@ -1,4 +1,4 @@
-//! The baffle (METHOD.md section 9): a plane of points at z = z_b that seals
+//! The baffle (docs/method.md 9): a plane of points at z = z_b that seals
 //! the box's cross-section around the tube, so the periodic box becomes a
 //! closed loop through the tube. Points on the half-spacing lattice
 //! x = (i + 1/2) h/2, y = (j + 1/2) h/2 (i outer, j inner), kept outside the

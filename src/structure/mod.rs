@@ -1,4 +1,4 @@
-//! The immersed structure as data (METHOD.md section 4): points with weights and
+//! The immersed structure as data (docs/method.md 4): points with weights and
 //! a list of force terms. The tube, the circle and the baffle are generators of
 //! that data; the force loop knows nothing of any of them.
 pub mod baffle;

@@ -1,6 +1,6 @@
 //! Points, weights and force terms, each with its discrete energy; the force on
 //! a point is minus the energy's gradient divided by the point's weight
-//! (METHOD.md section 4), so forces are the exact gradient by construction.
+//! (docs/method.md 4), so forces are the exact gradient by construction.
 
 use serde::{Deserialize, Serialize};
 

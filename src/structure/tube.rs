@@ -1,4 +1,4 @@
-//! The open elastic tube (METHOD.md section 4, paper section 2): M2 rings of M1
+//! The open elastic tube (docs/method.md 4, paper section 2): M2 rings of M1
 //! points, point (k1, k2) at index k1*M1 + k2, with four spring families, two
 //! bending families and a tether on every point.
 

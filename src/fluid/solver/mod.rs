@@ -1,4 +1,4 @@
-//! Transforms, projection and Helmholtz division (METHOD.md section 3):
+//! Transforms, projection and Helmholtz division (docs/method.md 3):
 //!     (rho/dt - mu L) u^{n+1} + G p = rho u^n/dt - rho A(u^n) + f^n,  G.u^{n+1} = 0
 //! solved mode by mode:
 //!     u_hat = (r_hat - d (d.r_hat)/|d|^2) / (rho/dt + mu lambda).
@@ -77,7 +77,7 @@ pub struct FluidSolver {
     /// per z line: sum of A(u)_c (momentum-conserving advection)
     line_sums: Vec<[f64; 3]>,
     line_stats: Vec<LineStats>,
-    /// a uniform body force on every node, dyne/cm^3 (the load of METHOD.md 9)
+    /// a uniform body force on every node, dyne/cm^3 (the load of docs/method.md 9)
     pub body_force: [f64; 3],
 }
 

@@ -1,4 +1,4 @@
-//! The projection and Helmholtz division, mode by mode (METHOD.md section 3):
+//! The projection and Helmholtz division, mode by mode (docs/method.md 3):
 //!     u_hat = (r_hat - d (d.r_hat)/|d|^2) / (rho/dt + mu lambda),
 //! and the divergence it leaves.
 

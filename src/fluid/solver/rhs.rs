@@ -1,4 +1,4 @@
-//! The right-hand side r = rho u^n/dt - rho A(u^n) + f^n (METHOD.md section 3),
+//! The right-hand side r = rho u^n/dt - rho A(u^n) + f^n (docs/method.md 3),
 //! filled line by line into the forward z transforms, and the uniform part of
 //! it (the advection's box mean, the load) added to the spectra after them.
 
@@ -96,7 +96,7 @@ impl FluidSolver {
 
     /// A uniform addition C_c to the right-hand side: A's box mean removed
     /// (momentum-conserving advection) and the body force of the load
-    /// (METHOD.md 9). After the z transforms a constant adds Nz C to the kz = 0
+    /// (docs/method.md 9). After the z transforms a constant adds Nz C to the kz = 0
     /// coefficient of every z line; the y/x transforms then carry it to k = 0
     /// alone, so every line gets its share.
     pub(super) fn add_uniform(&mut self) {
