@@ -184,10 +184,63 @@ def settling(folder: pathlib.Path, width=10.0):
 
 
 def main():
+    if sys.argv[1:] == ["--mechanism"]:
+        print(mechanism())
+        return
     names = sys.argv[1:] or [p.name for p in sorted(LONG.iterdir()) if (p / "status.json").exists()]
     for n in names:
         settling(LONG / n)
         print((LONG / n / "settling.md").read_text())
+
+
+
+MECHANISM_RUNS = [
+    ("fast_loop_f4_dp0", "fast_loop from rest (volume_conserved)"),
+    ("fast_loop_f4_dp0_t70_rest_wall", "from its t = 70 s state, the wall put back at rest (fluid kept)"),
+    ("fast_loop_f4_dp0_t70_zero_u", "from its t = 70 s state, u = 0 (wall kept)"),
+    ("fast_loop_f4_dp0_typical", "from rest, the typical divergence (loses 65x more area on the circle: docs/validation.md)"),
+    ("fast_loop_f4_dp0_kt4000", "from rest, kappa_t doubled (4000)"),
+]
+
+
+def mechanism(width=10.0):
+    """Where the loop keeps its memory: the runs that isolate it, side by side."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    lines = ["| run | what it isolates | window [s] | Q_loop [cm3/s] | wall disp amplitude at the pump [cm] | "
+             "enclosed volume [cm3] | tethers' work/cycle [erg] |", "|---|---|---|---|---|---|---|"]
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
+    for i, (name, what) in enumerate(MECHANISM_RUNS):
+        folder = LONG / name
+        if not (folder / "run.csv.gz").exists():
+            continue
+        run, cyc, geo, status, scene = load_run(folder)
+        meta = json.loads((folder / "run.json").read_text())
+        t0 = meta.get("init_t", 0.0)
+        i0 = meta["init_integral"]["loop"] if t0 > 0 else 0.0
+        amp = cyc["wall_disp_max"] - cyc["wall_disp_min"]
+        cyc = dict(cyc, amp=amp)
+        for a, b, q in window_means(run["t"], run["loop_flow_integral"], width, t0, i0):
+            lines.append(f"| `{name}` | {what} | {a:g}-{b:g} | {q:.3f} | {cycle_window(cyc, 'amp', a, b):.3f} | "
+                         f"{cycle_window(cyc, 'volume_mean', a, b):.2f} | {cycle_window(cyc, 'cycle_work_end', a, b):.0f} |")
+        ax[0].plot(cyc["t_end"], amp, lw=0.8, color=f"C{i}", label=name.replace("fast_loop_f4_dp0", "base"))
+        ax[1].plot(cyc["t_end"], cyc["volume_mean"], lw=0.8, color=f"C{i}")
+    ax[0].set_ylabel("wall displacement amplitude at the pump [cm]")
+    ax[1].set_ylabel("enclosed volume, cycle mean [cm3]")
+    for a in ax:
+        a.set_xlabel("t [s]")
+    ax[0].legend(fontsize=7)
+    fig.suptitle("fast_loop, 4 Hz, dp = 0: the wall carries the slow change")
+    fig.tight_layout()
+    fig.savefig(LONG / "mechanism.png", dpi=110)
+    plt.close(fig)
+    text = ("Regenerate: `.venv/bin/python scripts/results/s11_settling.py --mechanism` (from docs/results/long/*/).\n\n"
+            + "\n".join(lines) + "\n\n![mechanism](long/mechanism.png)\n")
+    (LONG / "mechanism.md").write_text(text)
+    return text
 
 
 if __name__ == "__main__":
