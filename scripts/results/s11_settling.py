@@ -238,7 +238,7 @@ def mechanism(width=10.0):
     fig.savefig(LONG / "mechanism.png", dpi=110)
     plt.close(fig)
     text = ("Regenerate: `.venv/bin/python scripts/results/s11_settling.py --mechanism` (from docs/results/long/*/).\n\n"
-            + "\n".join(lines) + "\n\n![mechanism](long/mechanism.png)\n")
+            + "\n".join(lines) + "\n\n![mechanism](results/long/mechanism.png)\n")
     (LONG / "mechanism.md").write_text(text)
     return text
 
