@@ -1,4 +1,4 @@
-//! The periodic grid (METHOD.md section 1): Nx x Ny x Nz nodes at (i h, j h, k h),
+//! The periodic grid (docs/method.md 1): Nx x Ny x Nz nodes at (i h, j h, k h),
 //! one spacing h; fields are flat arrays indexed (i*Ny + j)*Nz + k, z contiguous
 //! (the longest direction of the tube scenes, so the real transform runs over it).
 

@@ -192,7 +192,7 @@ fn a_run_restored_from_a_saved_state_ends_where_an_unbroken_run_ends() {
 fn an_unstable_run_exits_non_zero_saying_so_and_writes_no_nan_rows() {
     let csv = scratch("unstable.csv");
     let state = scratch("unstable.json");
-    // fast holds dt = 0.012 and blew up at 0.016 (METHOD.md section 8): 0.03 fails within a few steps
+    // fast holds dt = 0.012 and blew up at 0.016 (docs/method.md 8): 0.03 fails within a few steps
     let out = tubepump(&[
         "run",
         "--scene",

@@ -1,7 +1,7 @@
-//! The cases of `tests/data/golden.json` and `tests/data/golden_loop.json` (copies of `shared/reference/`,
+//! The cases of `tests/data/golden.json` and `tests/data/golden_loop.json` (copies of the reference values,
 //! kept in the repository so that a clean clone anywhere runs it): values from an
-//! independent implementation of METHOD.md after a fixed number of steps from
-//! rest, matched to 1e-9 relative (issue 2, item 10). A missing or unreadable
+//! independent implementation of docs/method.md after a fixed number of steps from
+//! rest, matched to 1e-9 relative. A missing or unreadable
 //! file fails the test; it is never skipped.
 
 use serde_json::Value;
@@ -113,7 +113,7 @@ fn run_case(name: &str, case: &Value) -> Check {
     c
 }
 
-/// The sealed loop's values (METHOD.md 9, `golden_loop.json`).
+/// The sealed loop's values (docs/method.md 9, `golden_loop.json`).
 fn check_loop(case: &Value, sim: &Simulation, c: &mut Check) {
     let d = sim.diagnostics();
     let l = d.sealed_loop.as_ref().expect("a loop case builds the loop's diagnostics");

@@ -1,4 +1,4 @@
-//! The sealed loop of METHOD.md section 9: the baffle, the load, the loop flow.
+//! The sealed loop of docs/method.md 9: the baffle, the load, the loop flow.
 //! (The golden case is in tests/golden.rs.)
 
 use tubepump::{Scene, Simulation, State};

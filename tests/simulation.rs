@@ -15,7 +15,7 @@ fn run(sim: &mut Simulation, steps: usize) {
 
 #[test]
 fn circle_area_loss_of_typical_is_ten_times_that_of_volume_conserved() {
-    // Paper Fig. 2 with dt = 1e-3 (METHOD.md: nearly the same as 1e-4) for 0.5 s.
+    // Paper Fig. 2 with dt = 1e-3 (docs/method.md 8: nearly the same as 1e-4) for 0.5 s.
     let mut loss = Vec::new();
     for scheme in ["typical", "volume_conserved"] {
         let mut s = Scene::circle();
@@ -171,7 +171,7 @@ fn thread_count_does_not_change_the_result() {
 /// The fluid's z momentum P = rho h^3 sum u_z changes per step by dt times the
 /// wall's total force plus what the advection term adds: exactly the force with
 /// `upwind_momentum_conserving`, and with `upwind` the difference is the
-/// numerical term METHOD.md section 3 asks to measure (reported as
+/// numerical term docs/method.md 3 asks to measure (reported as
 /// `advection_force_z`).
 #[test]
 fn momentum_changes_by_the_wall_force_plus_the_advection_term() {

@@ -1,9 +1,9 @@
-//! Tracers and the mixing entropy (METHOD.md section 7).
+//! Tracers and the mixing entropy (docs/method.md 7).
 
 use crate::scene::{MixingPart, Scene};
 
 /// Tracers and the Shannon entropy of their distribution over the box's cells
-/// (METHOD.md section 7, paper eq. 3.2).
+/// (docs/method.md 7, paper eq. 3.2).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mixing {
     pub cells: [usize; 3],

@@ -1,10 +1,10 @@
-//! The flux stations (METHOD.md section 7).
+//! The flux stations (docs/method.md 7).
 
 use crate::grid::Grid;
 use crate::scene::TubePart;
 use crate::structure::TubeGeometry;
 
-/// The flux stations: planes across the lumen (METHOD.md section 7).
+/// The flux stations: planes across the lumen (docs/method.md 7).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stations {
     /// axial positions, cm

@@ -1,4 +1,4 @@
-//! The wall's displacement at the pumping centre and the enclosed volume (METHOD.md section 7).
+//! The wall's displacement at the pumping centre and the enclosed volume (docs/method.md 7).
 
 use crate::structure::TubeGeometry;
 

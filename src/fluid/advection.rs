@@ -1,4 +1,4 @@
-//! First-order upwind advection A(u), explicit (METHOD.md section 3).
+//! First-order upwind advection A(u), explicit (docs/method.md 3).
 //!
 //! For component c and direction j: u_j (u_c(x) - u_c(x - h e_j))/h when
 //! u_j(x) > 0, else u_j (u_c(x + h e_j) - u_c(x))/h; u_j at the node itself, and
@@ -36,7 +36,7 @@ impl Neighbours {
 /// difference the sign of u_j picks (one comparison for the three
 /// components), times u_j, summed over x, y, z, then times 1/h once. With
 /// h a power of two (every built-in scene) 1/h is exact, so this equals
-/// METHOD.md's u_j (difference)/h per term, summed, bit for bit (a test).
+/// docs/method.md's u_j (difference)/h per term, summed, bit for bit (a test).
 #[inline(always)]
 fn node(v: [f64; 3], here: [f64; 3], back: [[f64; 3]; 3], fwd: [[f64; 3]; 3], inv_h: f64) -> [f64; 3] {
     let mut out = [0.0; 3];
@@ -106,7 +106,7 @@ pub fn advect_line(grid: &Grid, nb: Neighbours, u: &[Vec<f64>; 3], out: &mut [Ve
 mod tests {
     use super::*;
 
-    /// METHOD.md section 3 term by term, branching, at node (i, j, k).
+    /// docs/method.md 3 term by term, branching, at node (i, j, k).
     fn reference(grid: &Grid, u: &[Vec<f64>; 3], i: usize, j: usize, k: usize) -> [f64; 3] {
         let (nx, ny, nz) = (grid.nx as i64, grid.ny as i64, grid.nz as i64);
         let at = |c: usize, di: i64, dj: i64, dk: i64| {

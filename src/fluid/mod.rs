@@ -1,4 +1,4 @@
-//! The periodic fluid solver (METHOD.md section 3, paper eqs. 2.27-2.28).
+//! The periodic fluid solver (docs/method.md 3, paper eqs. 2.27-2.28).
 pub mod advection;
 pub mod force;
 pub mod solver;

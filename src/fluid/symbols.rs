@@ -1,4 +1,4 @@
-//! Fourier symbols of the discrete operators (METHOD.md section 3): the 7-point
+//! Fourier symbols of the discrete operators (docs/method.md 3): the 7-point
 //! Laplacian, -lambda(k), and the gradient G_hat = i d(k) of either scheme.
 
 use crate::scene::Scheme;

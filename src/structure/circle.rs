@@ -1,4 +1,4 @@
-//! The 2-D circle of the paper's Fig. 2 (METHOD.md section 8): N points on a ring
+//! The 2-D circle of the paper's Fig. 2 (docs/method.md 8): N points on a ring
 //! of radius R, joined by zero-rest-length springs, F = kappa_c d2X/ds2.
 
 use super::terms::{Spring, SpringFamily, SpringLaw, Structure};
