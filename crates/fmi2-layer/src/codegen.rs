@@ -26,7 +26,7 @@ pub fn build_script(xml: &str) {
     std::fs::write(&out, code).unwrap_or_else(|e| panic!("cannot write {}: {e}", out.display()));
 }
 
-/// `net_flow` -> `NetFlow`, `Nx` -> `Nx`, `flux_1` -> `Flux1`.
+/// `mean_value` -> `MeanValue`, `Nx` -> `Nx`, `flux_1` -> `Flux1`.
 fn camel(name: &str) -> String {
     name.split('_')
         .filter(|p| !p.is_empty())
@@ -165,7 +165,7 @@ const KEYWORDS: &[&str] = &[
     "super", "trait", "true", "type", "unsafe", "use", "where", "while", "yield",
 ];
 
-/// `net_flow` -> `net_flow`, `Nx` -> `nx`: the field or method that binds a variable.
+/// `mean_value` -> `mean_value`, `Nx` -> `nx`: the field or method that binds a variable.
 fn snake(name: &str) -> Result<String, String> {
     let id = name.to_ascii_lowercase();
     let ok = id.chars().next().is_some_and(|c| c.is_ascii_lowercase() || c == '_')
@@ -187,7 +187,7 @@ fn rust_type(ty: &str) -> &'static str {
     }
 }
 
-/// The binding of the variables to the model, from the XML (issue 9, item 12):
+/// The binding of the variables to the model, from the XML:
 /// - `Values`: a field per settable variable (inputs, parameters), its start value
 ///   from the XML, `get` and `store` by `Var`, and `SETTABLE` (the slot of each);
 /// - `Outputs`: a trait with one method per output and calculated parameter, which
@@ -214,9 +214,6 @@ fn generate_binding(md: &ModelDescription, s: &mut String) -> Result<(), String>
             c => return Err(format!("`{}`: causality {c} cannot be bound", v.name)),
         }
     }
-    if settable.len() > 64 {
-        return Err(format!("{} settable variables: `UserSet` holds at most 64", settable.len()));
-    }
 
     writeln!(s, "use ::fmi2_layer::Value;").unwrap();
     writeln!(s, "/// The settable variables (inputs and parameters) of the XML, one field each.").unwrap();
@@ -229,7 +226,12 @@ fn generate_binding(md: &ModelDescription, s: &mut String) -> Result<(), String>
     }
     writeln!(s, "}}").unwrap();
     writeln!(s, "impl Values {{").unwrap();
-    write!(s, "    /// The settable variables; the position is the variable's slot in `UserSet`.\n    pub const SETTABLE: [Var; {}] = [", settable.len()).unwrap();
+    write!(
+        s,
+        "    /// The settable variables; the position is the variable's slot.\n    pub const SETTABLE: [Var; {}] = [",
+        settable.len()
+    )
+    .unwrap();
     for (v, ..) in &settable {
         write!(s, "Var::{}, ", camel(&v.name)).unwrap();
     }
@@ -299,3 +301,6 @@ fn generate_binding(md: &ModelDescription, s: &mut String) -> Result<(), String>
     writeln!(s, "}}").unwrap();
     Ok(())
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,9 +1,8 @@
 //! The parts of `modelDescription/modelDescription.xml` that the code depends on,
 //! read with quick-xml + serde, and the rules the file must keep.
 //!
-//! Compiled twice: by `build.rs` (which generates the variable table from it) and by
-//! the unit tests of `model` (which check the generated table against the file on
-//! disk). It is not part of the library itself.
+//! Read by a model's build script (through `codegen`, which generates the variable
+//! table from it) and by a model's tests; an FMU's library does not link it.
 #![allow(dead_code)]
 
 use serde::Deserialize;
@@ -191,7 +190,8 @@ impl ModelDescription {
     /// The rules of FMI 2.0 (section 2.2.7, 2.2.8) that the code relies on, and ours:
     /// unique names and value references, legal causality/variability/initial,
     /// start values where required, declared units, and a ModelStructure that lists
-    /// exactly the outputs (and the outputs and calculated parameters as initial unknowns).
+    /// exactly the outputs (and the outputs and calculated parameters as initial unknowns),
+    /// and the log categories the layer logs under.
     pub fn check(&self) -> Result<(), String> {
         let mut errors = Vec::new();
         if self.fmi_version != "2.0" {
@@ -300,6 +300,12 @@ impl ModelDescription {
                         }
                     }
                 }
+            }
+        }
+        let declared: Vec<&str> = self.log_categories.categories.iter().map(|c| c.name.as_str()).collect();
+        for c in crate::log_categories::CATEGORIES {
+            if !declared.contains(&c) {
+                errors.push(format!("LogCategories must declare `{c}`: the layer logs under it"));
             }
         }
         let outputs: Vec<usize> = (1..=vars.len()).filter(|&i| vars[i - 1].causality == "output").collect();

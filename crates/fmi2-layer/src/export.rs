@@ -10,7 +10,7 @@
 
 /// Emits `pub mod export` with the `#[no_mangle] extern "C"` FMI 2.0 symbols bound
 /// to the model type given (which implements [`crate::FmiModel`]). Invoke it once
-/// per cdylib, e.g. `fmi2_layer::export_fmi2!(crate::model::TubePump);`.
+/// per cdylib, e.g. `fmi2_layer::export_fmi2!(crate::model::Windkessel);`.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {

@@ -3,9 +3,10 @@
 //! variable attributes every model shares (`variables`). It never touches physics:
 //! a model plugs in by implementing [`FmiModel`] (as Reference FMUs' `model.c`
 //! does) and invoking [`export_fmi2!`] once in its cdylib, which emits the
-//! `#[no_mangle]` symbols there. Two FMUs use it: TubePump (the tubepump crate)
-//! and Windkessel (`crates/windkessel`). `docs/fmu.md` lists every exported
-//! function and what it does.
+//! `#[no_mangle]` symbols there. What differs between models (a message naming
+//! what the resources hold, why there is no Jacobian) is a constant of the trait
+//! with a default; the FMU state's bytes default to postcard (`snapshot`).
+//! `docs/fmu.md` lists every exported function and what it does.
 //!
 //! Features: `runtime` (default) is the layer an FMU links; `codegen` is the
 //! reader of modelDescription.xml (`description`) and the generator of a model's
@@ -22,8 +23,11 @@ pub mod description;
 mod export;
 #[cfg(feature = "runtime")]
 pub mod instance;
+pub mod log_categories;
 #[cfg(feature = "runtime")]
 pub mod logger;
+#[cfg(feature = "runtime")]
+pub mod snapshot;
 pub mod text;
 #[cfg(feature = "runtime")]
 pub mod uri;
@@ -107,7 +111,7 @@ impl Value {
 impl std::fmt::Display for Value {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            // short forms: a rejected value is echoed in messages (issue 9, item 7)
+            // short forms: a rejected value is echoed in messages (`text`)
             Value::Real(x) => write!(f, "{}", text::num(*x)),
             Value::Integer(i) => write!(f, "{i}"),
             Value::Boolean(b) => write!(f, "{b}"),
@@ -154,15 +158,23 @@ pub enum Phase {
 /// The generic layer has already checked, for every call: the state machine, null
 /// pointers, value references, the variable's type and causality, whether it may be
 /// set now (variability), and that numbers are finite and within the XML's min/max.
-/// The model checks what depends on it (a scene file that must exist, an amplitude
-/// bounded by the scene's tube radius) and does the work.
+/// The model checks what depends on it (a file in the resources that must exist, a
+/// value bounded by another) and does the work.
 pub trait FmiModel: Sized {
     const GUID: &'static str;
     const MODEL_IDENTIFIER: &'static str;
     const LOG_CATEGORIES: &'static [(&'static str, &'static str)];
     const CAPABILITIES: Capabilities;
-    /// The FMU state held between fmi2GetFMUstate and fmi2FreeFMUstate.
-    type Snapshot;
+    /// What the model reads from the FMU's resources folder, for the warning of
+    /// fmi2Instantiate when the folder cannot be found ("... in the FMU's
+    /// resources cannot be read").
+    const RESOURCES_HOLD: &'static str = "files";
+    /// Why the model provides no directional derivatives, added to the refusal of
+    /// fmi2GetDirectionalDerivative; `None` says only the capability flag.
+    const WHY_NO_DIRECTIONAL_DERIVATIVE: Option<&'static str> = None;
+    /// The FMU state held between fmi2GetFMUstate and fmi2FreeFMUstate; serde
+    /// gives its bytes (the default `snapshot_to_bytes` / `snapshot_from_bytes`).
+    type Snapshot: serde::Serialize + serde::de::DeserializeOwned;
 
     /// The variable table, in the XML's order (the index is the model's handle).
     fn variables() -> &'static [Variable];
@@ -186,6 +198,12 @@ pub trait FmiModel: Sized {
     /// Restores a snapshot after every check (those of `check_snapshot` and those
     /// that need the model); a refused one leaves the model exactly as it was.
     fn restore(&mut self, snapshot: &Self::Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError>;
-    fn snapshot_to_bytes(snapshot: &Self::Snapshot) -> Vec<u8>;
-    fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String>;
+    /// The payload of a serialized FMU state: postcard unless the model says otherwise.
+    fn snapshot_to_bytes(snapshot: &Self::Snapshot) -> Vec<u8> {
+        snapshot::to_bytes(snapshot)
+    }
+    /// The snapshot of a payload; `Err` says why the bytes are none.
+    fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String> {
+        snapshot::from_bytes(bytes)
+    }
 }

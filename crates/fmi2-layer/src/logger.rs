@@ -13,16 +13,7 @@ use std::ffi::CString;
 
 use super::Status;
 
-pub const LOG_STATUS_WARNING: &str = "logStatusWarning";
-pub const LOG_STATUS_DISCARD: &str = "logStatusDiscard";
-pub const LOG_STATUS_ERROR: &str = "logStatusError";
-pub const LOG_STATUS_FATAL: &str = "logStatusFatal";
-pub const LOG_EVENTS: &str = "logEvents";
-pub const LOG_CALLS: &str = "logCalls";
-
-/// The categories this layer logs under; modelDescription.xml must declare them (a test).
-pub const CATEGORIES: [&str; 6] =
-    [LOG_STATUS_WARNING, LOG_STATUS_DISCARD, LOG_STATUS_ERROR, LOG_STATUS_FATAL, LOG_EVENTS, LOG_CALLS];
+pub use super::log_categories::*;
 
 pub struct Logger {
     callback: fmi2CallbackLogger,

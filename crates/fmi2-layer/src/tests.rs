@@ -69,7 +69,7 @@ static VARS: [Variable; 4] = [
     },
 ];
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Toy {
     x: f64,
     p: f64,
@@ -149,6 +149,8 @@ impl FmiModel for Toy {
         *self = s.clone();
         Ok(())
     }
+    // a format of its own (not the default postcard), so that the tests below
+    // know where the time lies in the payload
     fn snapshot_to_bytes(s: &Toy) -> Vec<u8> {
         [s.x, s.p, s.boom as f64, s.t, s.y].iter().flat_map(|v| v.to_le_bytes()).collect()
     }

@@ -1,12 +1,12 @@
-//! How values appear in log messages: short. A rejected 10 MB scene string or a
-//! 309-digit number must not come back as a message of that size (issue 9, item 7):
+//! How values appear in log messages: short. A rejected 10 MB string or a
+//! 309-digit number must not come back as a message of that size:
 //! the importer shows messages to a person and may copy each one several times.
 
 /// At most this many characters of a value are echoed in a message.
 pub const MAX_ECHO: usize = 200;
 
-/// A message is cut here whatever it holds (a safety net behind `short`): the
-/// longest legitimate message (the list of scenes in the resources) is far shorter.
+/// A message is cut here whatever it holds (a safety net behind `short`): a
+/// legitimate message (a list of choices at most) is far shorter.
 pub const MAX_MESSAGE: usize = 4000;
 
 /// The first [`MAX_ECHO`] characters of `s`, quoted as Rust's `{:?}` quotes, with

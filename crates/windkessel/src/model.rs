@@ -59,7 +59,7 @@ pub struct Windkessel {
     state: Option<Pressures>,
 }
 
-/// The FMU state (its postcard form is the serialized state's payload).
+/// The FMU state (its postcard form, the layer's default, is the serialized state's payload).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     pub values: Values,
@@ -223,39 +223,11 @@ impl FmiModel for Windkessel {
         log.event(&format!("state restored at t = {} s", num(s.time)));
         Ok(())
     }
-
-    fn snapshot_to_bytes(snapshot: &Snapshot) -> Vec<u8> {
-        postcard::to_stdvec(snapshot).expect("a snapshot always serializes")
-    }
-
-    fn snapshot_from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
-        let (s, rest) = postcard::take_from_bytes(bytes).map_err(|e| format!("cannot read the serialized state: {e}"))?;
-        if !rest.is_empty() {
-            return Err(format!("the serialized state has {} bytes after its end", rest.len()));
-        }
-        Ok(s)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn xml() -> fmi2_layer::description::ModelDescription {
-        let text =
-            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
-        fmi2_layer::description::parse(&text).unwrap()
-    }
-
-    #[test]
-    fn generated_table_matches_the_xml() {
-        let md = xml();
-        assert_eq!(table::GUID, md.guid);
-        assert_eq!(md.model_variables.variables.len(), table::VARIABLES.len());
-        for (x, t) in md.model_variables.variables.iter().zip(table::VARIABLES.iter()) {
-            assert_eq!((x.name.as_str(), x.value_reference), (t.name, t.value_reference));
-        }
-    }
 
     #[test]
     fn zero_compliance_and_resistance_are_refused_and_nothing_changes() {
