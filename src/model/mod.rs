@@ -150,6 +150,8 @@ impl FmiModel for TubePump {
     const MODEL_IDENTIFIER: &'static str = table::MODEL_IDENTIFIER;
     const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = table::LOG_CATEGORIES;
     const CAPABILITIES: crate::fmi::Capabilities = table::CAPABILITIES;
+    const RESOURCES_HOLD: &'static str = "scenes";
+    const WHY_NO_DIRECTIONAL_DERIVATIVE: Option<&'static str> = Some("the flow has no cheap Jacobian");
     type Snapshot = Snapshot;
 
     fn variables() -> &'static [Variable] {
@@ -241,17 +243,5 @@ impl FmiModel for TubePump {
 
     fn restore(&mut self, s: &Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError> {
         self.restore_snapshot(s, phase, log)
-    }
-
-    fn snapshot_to_bytes(snapshot: &Snapshot) -> Vec<u8> {
-        postcard::to_stdvec(snapshot).expect("a snapshot always serializes")
-    }
-
-    fn snapshot_from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
-        let (s, rest) = postcard::take_from_bytes(bytes).map_err(|e| format!("cannot read the serialized state: {e}"))?;
-        if !rest.is_empty() {
-            return Err(format!("the serialized state has {} bytes after its end", rest.len()));
-        }
-        Ok(s)
     }
 }

@@ -28,6 +28,9 @@ pub const MAX_THREADS: usize = 64;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct UserSet(u64);
 
+// A settable variable more than the bits of a u64 does not compile.
+const _: () = assert!(Values::SETTABLE.len() <= 64, "UserSet holds one bit per settable variable: at most 64");
+
 impl UserSet {
     pub fn has(self, var: Var) -> bool {
         Values::slot(var).is_some_and(|k| (self.0 >> k) & 1 == 1)

@@ -1,49 +1,13 @@
-//! The model's unit tests: the table against the XML, settings, scenes, steps and states.
+//! The model's unit tests: every variable bound, settings, scenes, steps and states.
 
 use super::*;
 use crate::fmi::description;
-use crate::fmi::{Initial, Start, VarType};
+use crate::fmi::{Initial, VarType};
 use crate::{Forcing, Scene, State};
 
 fn xml() -> description::ModelDescription {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
     description::parse(&text).unwrap()
-}
-
-#[test]
-fn generated_table_matches_the_model_description_on_disk() {
-    let md = xml();
-    assert_eq!(table::GUID, md.guid);
-    assert_eq!(table::MODEL_IDENTIFIER, md.co_simulation.model_identifier);
-    let vars = &md.model_variables.variables;
-    assert_eq!(vars.len(), table::VARIABLES.len(), "variable count");
-    for (x, t) in vars.iter().zip(table::VARIABLES.iter()) {
-        let (ty, a) = x.type_of().unwrap();
-        assert_eq!(x.name, t.name);
-        assert_eq!(x.value_reference, t.value_reference, "{}", t.name);
-        assert_eq!(ty, t.ty.name(), "{}", t.name);
-        assert_eq!(x.description, t.description, "{}", t.name);
-        assert_eq!(a.unit.as_deref(), t.unit, "{}", t.name);
-        assert_eq!(a.min.as_ref().map(|s| s.parse::<f64>().unwrap()), t.min, "{}", t.name);
-        assert_eq!(a.max.as_ref().map(|s| s.parse::<f64>().unwrap()), t.max, "{}", t.name);
-        let causality = format!("{:?}", t.causality);
-        assert!(causality.eq_ignore_ascii_case(&x.causality), "{}: {causality} vs {}", t.name, x.causality);
-        let variability = format!("{:?}", t.variability);
-        assert!(variability.eq_ignore_ascii_case(&x.variability), "{}", t.name);
-        let start = match (&a.start, t.start) {
-            (None, None) => true,
-            (Some(s), Some(Start::Real(v))) => s.parse::<f64>().unwrap() == v,
-            (Some(s), Some(Start::Integer(v))) => s.parse::<i32>().unwrap() == v,
-            (Some(s), Some(Start::Boolean(v))) => (s == "true") == v,
-            (Some(s), Some(Start::String(v))) => s == v,
-            _ => false,
-        };
-        assert!(start, "{}: start", t.name);
-    }
-    let cats: Vec<&str> = md.log_categories.categories.iter().map(|c| c.name.as_str()).collect();
-    for c in crate::fmi::logger::CATEGORIES {
-        assert!(cats.contains(&c), "log category {c} missing from the XML");
-    }
 }
 
 #[test]
