@@ -176,20 +176,18 @@ impl Scene {
         f.check(self.tube().map(|t| t.radius))
     }
 
-    /// The largest pressure head a scene takes, dyne/cm^2 (about 150 mmHg:
-    /// arterial pressures, which a circulation model may hand the pump; the
-    /// pump itself makes some 40 dyne/cm^2, docs/method.md 9).
+    /// The largest pressure head a scene takes, dyne/cm^2 (15 mmHg; 1 mmHg =
+    /// 1333.22 dyne/cm^2): `paper_loop` runs from rest at it through the FMU's
+    /// retries, though at its own dt it blows up from 5000 (docs/loop.md); 500
+    /// times the pump's shut-off head (some 40 dyne/cm^2, docs/method.md 9),
+    /// and far past the heads at which the tube keeps its shape.
     pub const MAX_PRESSURE_HEAD: f64 = 2e4;
 
     /// Checks a pressure head (dyne/cm^2): finite, within +-MAX_PRESSURE_HEAD,
     /// and nonzero only with a baffle.
     pub fn check_pressure_head(&self, dp: f64) -> Result<(), Error> {
         if !(dp.is_finite() && dp.abs() <= Scene::MAX_PRESSURE_HEAD) {
-            return Err(Error::invalid(
-                "dp",
-                dp,
-                format!("-{m} to {m} dyne/cm^2 (about +-150 mmHg)", m = Scene::MAX_PRESSURE_HEAD),
-            ));
+            return Err(Error::invalid("dp", dp, format!("-{m} to {m} dyne/cm^2 (+-15 mmHg)", m = Scene::MAX_PRESSURE_HEAD)));
         }
         if dp != 0.0 && self.baffle().is_none() {
             return Err(Error::invalid(
