@@ -1,4 +1,4 @@
-//! Static partitions of the step's loops over a fixed number of parts (one per
+//! Static partitions of the step's loops over a fixed number of workers (one per
 //! worker thread), each with scratch allocated at build time. Results do not
 //! depend on the partition: every reduction is stored per line and summed in a
 //! fixed order, so runs are bit-identical across thread counts.
@@ -7,24 +7,24 @@ use rayon::prelude::*;
 use std::marker::PhantomData;
 use std::ops::Range;
 
-/// The contiguous range of `n` items that part `t` of `parts` takes.
+/// The contiguous range of `n` items that worker `t` of `workers` takes.
 #[inline]
-pub fn range(n: usize, parts: usize, t: usize) -> Range<usize> {
-    let chunk = n.div_ceil(parts);
+pub fn range(n: usize, workers: usize, t: usize) -> Range<usize> {
+    let chunk = n.div_ceil(workers);
     (t * chunk).min(n)..((t + 1) * chunk).min(n)
 }
 
-/// Runs `f(t, part)` for every part: on the current rayon pool when there is more
+/// Runs `f(t, worker)` for every worker: on the current rayon pool when there is more
 /// than one, inline otherwise (so a one-thread run never touches a pool).
-pub fn each_part<P: Send, F: Fn(usize, &mut P) + Sync>(parts: &mut [P], f: F) {
-    if parts.len() == 1 {
-        f(0, &mut parts[0]);
+pub fn each_worker<P: Send, F: Fn(usize, &mut P) + Sync>(workers: &mut [P], f: F) {
+    if workers.len() == 1 {
+        f(0, &mut workers[0]);
     } else {
-        parts.par_iter_mut().enumerate().for_each(|(t, p)| f(t, p));
+        workers.par_iter_mut().enumerate().for_each(|(t, p)| f(t, p));
     }
 }
 
-/// A slice shared between the parts of a partitioned loop, each of which writes
+/// A slice shared between the workers of a partitioned loop, each of which writes
 /// only the indices it owns (disjoint line ranges, or disjoint same-colour blocks).
 /// It holds the slice's exclusive borrow `'a`, so the slice cannot be used
 /// otherwise, or dropped, while a `Shared` of it lives:
@@ -42,7 +42,7 @@ pub struct Shared<'a, T> {
     borrow: PhantomData<&'a mut [T]>,
 }
 
-// SAFETY: a `Shared` is only used inside one partitioned loop whose parts write
+// SAFETY: a `Shared` is only used inside one partitioned loop whose workers write
 // disjoint indices (see each use); the borrow it came from outlives it (`'a`).
 unsafe impl<T: Send> Send for Shared<'_, T> {}
 unsafe impl<T: Send> Sync for Shared<'_, T> {}
@@ -59,7 +59,7 @@ impl<'a, T> Shared<'a, T> {
     }
 
     /// # Safety
-    /// No other part may access `range` while the returned slice lives.
+    /// No other worker may access `range` while the returned slice lives.
     #[inline]
     #[allow(clippy::mut_from_ref)]
     pub unsafe fn slice(&self, range: Range<usize>) -> &mut [T] {
@@ -68,7 +68,7 @@ impl<'a, T> Shared<'a, T> {
     }
 
     /// # Safety
-    /// No other part may access index `i` during the loop.
+    /// No other worker may access index `i` during the loop.
     #[inline]
     pub unsafe fn write(&self, i: usize, v: T) {
         debug_assert!(i < self.len);

@@ -4,7 +4,7 @@
 
 use super::FluidSolver;
 use crate::fluid::symbols::Symbols;
-use crate::parallel::{each_part, range, Shared};
+use crate::parallel::{each_worker, range, Shared};
 use rustfft::num_complex::Complex64;
 
 /// The constants of the Helmholtz division: 1/(rho/dt + mu lambda), times the
@@ -63,7 +63,7 @@ impl FluidSolver {
         let nparts = self.scratch.len();
         let s = &self.symbols;
         let sp = Shared::each(&mut self.spec);
-        each_part(&mut self.scratch, |t, _| {
+        each_worker(&mut self.scratch, |t, _| {
             for k in range(nzc, nparts, t) {
                 let plane = k * nx * ny..(k + 1) * nx * ny;
                 // SAFETY: kz planes are split between the parts

@@ -5,7 +5,7 @@
 use super::projection::{project_plane, Division};
 use super::stats::{self, line_stats, FieldStats};
 use super::{FluidSolver, Scratch, GROUP};
-use crate::parallel::{each_part, range, Shared};
+use crate::parallel::{each_worker, range, Shared};
 use realfft::{ComplexToReal, RealToComplex};
 use rustfft::num_complex::Complex64;
 use rustfft::Fft;
@@ -26,7 +26,7 @@ impl FluidSolver {
         let spec = [Shared::new(s0), Shared::new(s1), Shared::new(s2)];
         let sums = Shared::new(&mut self.line_sums);
         let r2c = &self.r2c;
-        each_part(&mut self.scratch, |t, p| {
+        each_worker(&mut self.scratch, |t, p| {
             let lines = range(nxy, nparts, t);
             let mut g0 = lines.start;
             while g0 < lines.end {
@@ -65,7 +65,7 @@ impl FluidSolver {
         let stats = Shared::new(&mut self.line_stats);
         let c2r = &self.c2r;
         let spec_ro: [&[Complex64]; 3] = [&self.spec[0], &self.spec[1], &self.spec[2]];
-        each_part(&mut self.scratch, |t, p| {
+        each_worker(&mut self.scratch, |t, p| {
             let lines = range(nxy, nparts, t);
             let mut g0 = lines.start;
             while g0 < lines.end {
@@ -114,7 +114,7 @@ impl FluidSolver {
         let s = &self.symbols;
         let sp = Shared::each(&mut self.spec);
         let (fy, fx, iy, ix) = (&self.fft_y, &self.fft_x, &self.ifft_y, &self.ifft_x);
-        each_part(&mut self.scratch, |t, p| {
+        each_worker(&mut self.scratch, |t, p| {
             for k in range(nzc, nparts, t) {
                 let at = k * plane_len..(k + 1) * plane_len;
                 // SAFETY: kz planes are split between the parts
@@ -166,11 +166,11 @@ impl FluidSolver {
             }
         };
         if forward {
-            each_part(&mut self.scratch, |t, p| y_pass(p, t));
-            each_part(&mut self.scratch, |t, p| x_pass(p, t));
+            each_worker(&mut self.scratch, |t, p| y_pass(p, t));
+            each_worker(&mut self.scratch, |t, p| x_pass(p, t));
         } else {
-            each_part(&mut self.scratch, |t, p| x_pass(p, t));
-            each_part(&mut self.scratch, |t, p| y_pass(p, t));
+            each_worker(&mut self.scratch, |t, p| x_pass(p, t));
+            each_worker(&mut self.scratch, |t, p| y_pass(p, t));
         }
     }
 
