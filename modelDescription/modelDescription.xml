@@ -348,6 +348,10 @@
       description="Tether stiffness of the baffle's points to their initial positions (scenes with a baffle only; setting it on an open scene is an error at initialization). Not set: the scene's (4e5, the rigid wall to within 2%, METHOD.md 9). Its explicit tethers' stable dt falls like kappa_bf^-1/2.">
       <Real unit="dyne/cm3" start="400000" min="1" max="1e8"/>
     </ScalarVariable>
+    <ScalarVariable name="initial_state" valueReference="113" causality="parameter" variability="fixed" initial="exact"
+      description="Warm start: a saved state the run starts from instead of rest (empty: rest). A file in the FMU's resources folder (states/paper_loop_t20.json.gz, states/fast_loop_t20.json.gz, states/paper_f4_t10.json.gz are shipped) or a path: a serialized FMU state (fmi2SerializeFMUstate) or a CLI state (tubepump run --save-state), each optionally gzip-compressed. It must be a state of this scene (refused otherwise, naming what differs); it keeps the fluid, the wall and the forcing phase, while time, running means and cycle marks start anew at the start time, and inputs set by the user apply from the start (docs/fmu.md).">
+      <String start=""/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds build/TubePump.fmu: the release library as binaries/linux64/TubePump.so,
-# modelDescription.xml, resources/ (the built-in scenes as JSON) and
-# documentation/index.html (generated from modelDescription.xml);
-# build/Windkessel.fmu (crates/windkessel, the same generic FMI layer) likewise;
-# and build/TubePump_Windkessel.ssp, the two coupled as an SSP 1.0 package
-# (scripts/examples/coupled_system.py: the one description of the system).
+# modelDescription.xml, resources/ (the built-in scenes as JSON, the warm-start
+# states of resources/states/) and documentation/index.html (generated from
+# modelDescription.xml); build/Windkessel.fmu (crates/windkessel, the same generic
+# FMI layer) likewise; and build/TubePump_Windkessel.ssp, the two coupled as an
+# SSP 1.0 package (scripts/examples/coupled_system.py: the one description of the system).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,6 +21,9 @@ cp modelDescription/modelDescription.xml "$stage/"
 cp target/release/libtubepump.so "$stage/binaries/linux64/TubePump.so"
 strip --strip-debug "$stage/binaries/linux64/TubePump.so" 2>/dev/null || true
 cargo run --release --quiet --no-default-features --example fmu_resources -- "$stage/resources"
+# Warm-start states (parameter initial_state, docs/fmu.md "Warm starts"): CLI
+# states of the long runs, gzip-compressed; zip stores them as they are.
+cp -r resources/states "$stage/resources/states"
 python3 scripts/gen_docs.py modelDescription/modelDescription.xml > "$stage/documentation/index.html"
 (cd "$stage" && zip -q -r -X ../TubePump.fmu modelDescription.xml binaries resources documentation)
 echo "built build/TubePump.fmu ($(du -h build/TubePump.fmu | cut -f1))"

@@ -34,6 +34,7 @@ mod settings;
 mod snapshot;
 mod state_check;
 mod step;
+mod warm;
 #[cfg(test)]
 mod tests;
 
@@ -88,9 +89,14 @@ impl TubePump {
         if !fresh {
             let scene = self.effective_scene()?;
             let name = scene.name.clone();
-            let sim = Simulation::new(scene).map_err(|e| {
+            let mut sim = Simulation::new(scene).map_err(|e| {
                 ModelError::error(format!("cannot build the simulation of scene {}: {}", short(&name), describe(&e)))
             })?;
+            let initial = &self.settings.values.initial_state;
+            if !initial.is_empty() {
+                warm::start_from(initial, self.resources.as_deref(), &mut sim).map_err(ModelError::error)?;
+                log.event(&format!("warm start from {} (forcing phase {} cycles)", short(initial), num(sim.diagnostics().phase)));
+            }
             let (scene, f) = (sim.scene(), sim.forcing());
             log.event(&format!(
                 "scene {}: grid {} x {} x {}, h = {} cm, dt = {} s, f = {} Hz, a = {} cm, d = {}",
@@ -243,5 +249,9 @@ impl FmiModel for TubePump {
 
     fn restore(&mut self, s: &Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError> {
         self.restore_snapshot(s, phase, log)
+    }
+
+    fn snapshot_time(snapshot: &Snapshot) -> Option<f64> {
+        Some(snapshot.time)
     }
 }

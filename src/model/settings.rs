@@ -225,6 +225,10 @@ pub(super) fn check_setting(var: Var, value: &Value, resources: Option<&Path>) -
             Err(ModelError::error(format!("invalid value {} for `{name}`: allowed > 0", num(*x))))
         }
         (Var::Scene, Value::String(s)) => resolve_scene(s, resources).map(|_| ()).map_err(ModelError::error),
+        // the file is read and checked when the simulation is built (it needs the scene)
+        (Var::InitialState, Value::String(s)) if !s.is_empty() => {
+            super::warm::resolve(s, resources).map(|_| ()).map_err(ModelError::error)
+        }
         (Var::Scheme, Value::String(s)) if s != "typical" && s != "volume_conserved" => Err(ModelError::error(format!(
             "invalid value {} for `scheme`: allowed \"volume_conserved\" or \"typical\"",
             short(s)

@@ -47,6 +47,10 @@ impl TubePump {
     /// Puts a snapshot back; a refused one changes nothing.
     pub(super) fn restore_snapshot(&mut self, s: &Snapshot, phase: Phase, log: &Logger) -> Result<(), ModelError> {
         let scene = state_check::check_alone(s, phase, self.resources.as_deref()).map_err(ModelError::error)?;
+        // Before the end of initialization the simulation is the one the settings
+        // build (check_alone saw it untouched by steps): built again when needed,
+        // as the calls the state stands for would have built it.
+        let scene = if phase == Phase::Setup { None } else { scene };
         let run = match (&s.run, scene) {
             (Some(rs), Some(scene)) => {
                 // Reuse the simulation when the scene is the same (no rebuild).

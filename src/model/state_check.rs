@@ -36,6 +36,18 @@ pub(super) fn check_alone(s: &Snapshot, phase: Phase, resources: Option<&Path>) 
         }
         return Ok(None);
     };
+    // Before the end of initialization no step can have been taken: a simulation
+    // the state holds is the one the settings build (restore builds it again).
+    if phase == Phase::Setup && (rs.state.step != 0 || rs.state.t != 0.0 || s.time != s.start_time) {
+        return Err(format!(
+            "the state says the FMU is not yet initialized (instantiated or initialization mode), but its simulation has taken {} steps \
+             (t = {} s, communication time {} s, start time {} s)",
+            rs.state.step,
+            num(rs.state.t),
+            num(s.time),
+            num(s.start_time)
+        ));
+    }
     Ok(Some(check_run(s, rs, resources)?))
 }
 
@@ -55,7 +67,9 @@ fn all_finite(what: &str, xs: impl IntoIterator<Item = f64>) -> Result<(), Strin
 }
 
 /// Every value as fmi2Set* would check it: the XML's range, finite, and the
-/// model's own checks (the scene must resolve, the scheme must be known...).
+/// model's own checks (the scene must resolve, the scheme must be known...), but
+/// for the file `initial_state` names: a state holds the simulation it started,
+/// and one without a simulation reads the file when it builds one.
 fn check_settings(st: &Settings, whose: &str, resources: Option<&Path>) -> Result<(), String> {
     if !st.user_set.is_valid() {
         return Err(format!("{whose} record of values set by the user names variables this FMU does not have"));
@@ -71,7 +85,9 @@ fn check_settings(st: &Settings, whose: &str, resources: Option<&Path>) -> Resul
         if let Some(x) = number {
             info.check_number(x).map_err(|m| format!("{whose} {m}"))?;
         }
-        check_setting(var, &value, resources).map_err(|e| format!("{whose} {}", e.message))?;
+        if var != Var::InitialState {
+            check_setting(var, &value, resources).map_err(|e| format!("{whose} {}", e.message))?;
+        }
     }
     Ok(())
 }
@@ -100,13 +116,23 @@ fn check_run(s: &Snapshot, rs: &RunSnapshot, resources: Option<&Path>) -> Result
     }
     check_inputs(&scene, s.settings.forcing(), s.settings.values.pressure_head)
         .map_err(|e| format!("the state's inputs: {}", describe(&e)))?;
-    check_state(&rs.state, &scene, s)?;
+    let st = &rs.state;
+    check_state(st, &scene)?;
+    // The simulation's clock starts at 0 at the model's start time.
+    let elapsed = s.time - s.start_time;
+    if (st.t - elapsed).abs() > 1e-6 * s.time.abs().max(1.0) {
+        return Err(format!(
+            "the state's simulation stands at t = {} s after the start, its communication time at {} s",
+            num(st.t),
+            num(elapsed)
+        ));
+    }
     Ok(scene)
 }
 
 /// The simulation's state: sizes that fit the scene, numbers that are finite, a
-/// forcing the scene allows, a time that agrees with the model's.
-fn check_state(st: &State, scene: &Scene, s: &Snapshot) -> Result<(), String> {
+/// forcing the scene allows, derived numbers that agree with what they derive from.
+pub(super) fn check_state(st: &State, scene: &Scene) -> Result<(), String> {
     if (st.nx, st.ny, st.nz) != (scene.nx, scene.ny, scene.nz) {
         return Err(format!(
             "the state's grid {} x {} x {} is not its scene's {} x {} x {}",
@@ -131,15 +157,6 @@ fn check_state(st: &State, scene: &Scene, s: &Snapshot) -> Result<(), String> {
     check_marks(&st.cycle_marks, st.diagnostics.flux.len())?;
     if st.t != st.diagnostics.t {
         return Err(format!("the state's time {} s and its diagnostics' {} s differ", num(st.t), num(st.diagnostics.t)));
-    }
-    // The simulation's clock starts at 0 at the model's start time.
-    let elapsed = s.time - s.start_time;
-    if (st.t - elapsed).abs() > 1e-6 * s.time.abs().max(1.0) {
-        return Err(format!(
-            "the state's simulation stands at t = {} s after the start, its communication time at {} s",
-            num(st.t),
-            num(elapsed)
-        ));
     }
     Ok(())
 }
@@ -249,6 +266,16 @@ fn check_diagnostics(d: &Diagnostics) -> Result<(), String> {
             .copied(),
         )?;
     }
+    // derived from the others as the step derives it (docs/method.md 7)
+    if *volume_change != volume / volume0 - 1.0 {
+        return Err(format!(
+            "the state's volume_change {} is not volume / volume0 - 1 = {} (volume {} cm^3, volume0 {} cm^3)",
+            num(*volume_change),
+            num(volume / volume0 - 1.0),
+            num(*volume),
+            num(*volume0)
+        ));
+    }
     let n = flux.len();
     for (what, v) in [
         ("station_z", station_z),
@@ -299,6 +326,22 @@ pub(super) fn check_against(st: &State, reference: &State) -> Result<(), String>
             "the state's sizes (velocity, points, tracers: {:?}; stations: {:?}; mixing, entropy: {:?}) are not this simulation's ({:?}; {:?}; {:?})",
             got.0, got.1, got.2, want.0, want.1, want.2
         ));
+    }
+    // What the scene fixes when the simulation is built: the rest volume, the
+    // stations and their disc (a state of another scene differs here too).
+    let (d, r) = (&st.diagnostics, &reference.diagnostics);
+    if d.volume0 != r.volume0 {
+        return Err(format!(
+            "the state's rest volume volume0 = {} cm^3 is not this scene's {} cm^3 (the tube's volume at t = 0)",
+            num(d.volume0),
+            num(r.volume0)
+        ));
+    }
+    if d.disc_area != r.disc_area {
+        return Err(format!("the state's disc_area {} cm^2 is not this scene's {} cm^2", num(d.disc_area), num(r.disc_area)));
+    }
+    if d.station_z != r.station_z {
+        return Err(format!("the state's stations at z = {:?} cm are not this scene's {:?}", d.station_z, r.station_z));
     }
     Ok(())
 }

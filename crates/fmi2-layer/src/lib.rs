@@ -206,4 +206,9 @@ pub trait FmiModel: Sized {
     fn snapshot_from_bytes(bytes: &[u8]) -> Result<Self::Snapshot, String> {
         snapshot::from_bytes(bytes)
     }
+    /// The communication time a snapshot stands at, if the model keeps one: a
+    /// state is refused whose last successful time (the layer's) is not it.
+    fn snapshot_time(_snapshot: &Self::Snapshot) -> Option<f64> {
+        None
+    }
 }

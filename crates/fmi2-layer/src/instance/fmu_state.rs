@@ -63,6 +63,10 @@ pub unsafe fn set_fmu_state<M: FmiModel>(c: fmi2Component, state: fmi2FMUstate) 
                 inst.logger.error(&format!("{F}: the state is of an instance in the fatal state: it cannot be restored"));
                 return Status::Error;
             }
+            if let Err(m) = super::state_format::check_time::<M>(&s.model, s.last_successful_time) {
+                inst.logger.error(&format!("{F}: {m}; the state is refused"));
+                return Status::Error;
+            }
             match inst.model.restore(&s.model, phase_of(s.mode), &inst.logger) {
                 Ok(()) => {
                     inst.mode = s.mode;

@@ -34,7 +34,7 @@ pub use fmu_state::*;
 pub use get_set::{get, set, Boolean, CType, Integer, Real, Text};
 pub use lifecycle::*;
 pub use modes::*;
-pub use state_format::FmuState;
+pub use state_format::{read_serialized_state, write_serialized_state, FmuState, SERIALIZED_STATE_MAGIC};
 pub use status::*;
 pub use step::*;
 pub use unsupported::*;

@@ -104,6 +104,39 @@ impl<S> FmuState<S> {
             ));
         }
         let model = M::snapshot_from_bytes(h.payload)?;
+        check_time::<M>(&model, h.last_successful_time)?;
         Ok(FmuState { mode, last_successful_time: h.last_successful_time, model, bytes: Some(b.to_vec()) })
     }
 }
+
+/// fmi2GetRealStatus(fmi2LastSuccessfulTime) is the model's time after every call
+/// that moves either (setup, initialization, a step, a failed step): a state
+/// whose two differ was changed.
+pub(super) fn check_time<M: FmiModel>(model: &M::Snapshot, last_successful_time: f64) -> Result<(), String> {
+    match M::snapshot_time(model) {
+        Some(t) if t.to_bits() != last_successful_time.to_bits() => {
+            Err(format!("the state's last successful time {} s is not its model's time {} s", num(last_successful_time), num(t)))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Reads a serialized state of model `M` with every check of
+/// fmi2DeSerializeFMUstate's format (header, guid, length, checksum, state
+/// machine state, last successful time), without an instance: for a model that
+/// starts from a saved state. Gives where its state machine stood and the snapshot.
+pub fn read_serialized_state<M: FmiModel>(bytes: &[u8]) -> Result<(crate::Phase, M::Snapshot), String> {
+    let s = FmuState::<M::Snapshot>::from_bytes::<M>(bytes)?;
+    Ok((super::phase_of(s.mode), s.model))
+}
+
+/// The serialized form of a snapshot, as fmi2SerializeFMUstate writes it for an
+/// instance in step-complete mode at `last_successful_time` (for a model that
+/// writes its states outside an instance, and for tests).
+pub fn write_serialized_state<M: FmiModel>(snapshot: M::Snapshot, last_successful_time: f64) -> Vec<u8> {
+    let mut s = FmuState { mode: Mode::StepComplete, last_successful_time, model: snapshot, bytes: None };
+    s.serialized::<M>().to_vec()
+}
+
+/// The first bytes of every serialized state.
+pub const SERIALIZED_STATE_MAGIC: &[u8; 8] = STATE_MAGIC;
