@@ -148,6 +148,27 @@ pub(super) fn check_state(st: &State, scene: &Scene) -> Result<(), String> {
     }
     all_finite("points", st.points.iter().flatten().copied())?;
     all_finite("tracers", st.tracers.iter().flatten().copied())?;
+    // tracers are kept wrapped into the box (docs/state.md)
+    let sides = [scene.lx, scene.ly, scene.lz];
+    if let Some((i, p)) = st.tracers.iter().enumerate().find(|(_, p)| p.iter().zip(sides).any(|(x, l)| !(0.0..l).contains(x))) {
+        return Err(format!("the state's tracer [{i}] at {p:?} cm is outside the box [0, {sides:?}) cm it is kept in"));
+    }
+    // max |u_c| is the velocity's, and the step that gave it passed the CFL guard
+    let max_abs_u = st.u.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    if max_abs_u != st.diagnostics.max_abs_u {
+        return Err(format!(
+            "the state's max_abs_u {} cm/s is not its velocity's largest |u_c|, {} cm/s",
+            num(st.diagnostics.max_abs_u),
+            num(max_abs_u)
+        ));
+    }
+    if !(st.diagnostics.cfl >= 0.0 && st.diagnostics.cfl < scene.cfl_limit) {
+        return Err(format!(
+            "the state's CFL number {} is not in [0, {}) (the scene's cfl_limit: a step past it fails)",
+            num(st.diagnostics.cfl),
+            num(scene.cfl_limit)
+        ));
+    }
     for (what, x) in [("simulation time", st.t), ("phase", st.phase)] {
         finite(what, x)?;
     }

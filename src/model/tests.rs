@@ -391,8 +391,13 @@ fn rewritten_states_obey_the_rule(scene: &str) {
                     m.exit_initialization(&log).unwrap_or_else(|e| panic!("{what}: initialization: {}", e.message));
                 }
                 outputs_finite(&mut m, &log, &what);
+                // The next step happens, or answers fmi2Discard with the instance at
+                // its start (a state the step finds unstable; not stuck: see below).
                 let t = m.time();
-                m.do_step(t, 0.004, &log).unwrap_or_else(|e| panic!("{what}: the next step: {}", e.message));
+                if let Err(e) = m.do_step(t, 0.004, &log) {
+                    assert!(!e.refused && e.status == crate::fmi::Status::Discard, "{what}: the next step: {}", e.message);
+                    assert_eq!(m.time(), t, "{what}");
+                }
                 outputs_finite(&mut m, &log, &what);
                 let next = m.save(&log).unwrap();
                 m.restore(&next, Phase::Running, &log).unwrap_or_else(|e| panic!("{what}: its own next state: {}", e.message));
@@ -411,4 +416,167 @@ fn a_state_with_any_field_rewritten_is_refused_or_leaves_a_sound_instance_fast()
 #[test]
 fn a_state_with_any_field_rewritten_is_refused_or_leaves_a_sound_instance_fast_loop() {
     rewritten_states_obey_the_rule("fast_loop");
+}
+
+// --- warm starts (`initial_state`) ---
+
+fn shipped(name: &str) -> String {
+    format!("{}/resources/states/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A model of `scene` set up with `values` (threads 1), not yet initialized.
+fn model_with(scene: &str, values: &[(Var, Value)]) -> TubePump {
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    let mut items = vec![(Var::Scene as usize, Value::String(scene.into())), (Var::Threads as usize, Value::Integer(1))];
+    items.extend(values.iter().map(|(v, x)| (*v as usize, x.clone())));
+    m.set(&items, Phase::Setup, &log).unwrap();
+    m
+}
+
+fn cli_state(path: &str) -> State {
+    let raw = std::fs::read(path).unwrap();
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut flate2::read::GzDecoder::new(raw.as_slice()), &mut text).unwrap();
+    State::from_json(&text).unwrap()
+}
+
+#[test]
+fn a_warm_start_steps_on_bit_identically_to_the_cli_restoring_the_state() {
+    let log = Logger::silent();
+    let file = shipped("fast_loop_t20.json.gz");
+    let mut m = model_with("fast_loop", &[(Var::InitialState, Value::String(file.clone()))]);
+    m.setup_experiment(3.0, None, &log).unwrap();
+    m.exit_initialization(&log).unwrap();
+    let saved = cli_state(&file);
+    let mut cli = crate::Simulation::new(Scene::fast_loop()).unwrap();
+    cli.restore_state(&saved).unwrap();
+    // at the start time: the state's flow, the FMU's clock, no running means yet
+    let sim = &m.run.as_ref().unwrap().sim;
+    assert_eq!(m.time(), 3.0);
+    assert_eq!(sim.diagnostics().t, 0.0);
+    assert_eq!(sim.diagnostics().phase, saved.phase);
+    assert_eq!(sim.velocity(), cli.velocity());
+    let flow = |m: &mut TubePump, var: Var| match m.get(var as usize, &log).unwrap() {
+        Value::Real(x) => x,
+        v => panic!("{v:?}"),
+    };
+    assert_eq!(flow(&mut m, Var::LoopFlow), saved.diagnostics.looped.as_ref().unwrap().flow);
+    assert_eq!(flow(&mut m, Var::MeanLoopFlow), 0.0);
+    let dt = Scene::fast_loop().dt;
+    for i in 0..20 {
+        m.do_step(3.0 + i as f64 * dt, dt, &log).unwrap();
+        cli.step().unwrap();
+        let sim = &m.run.as_ref().unwrap().sim;
+        assert_eq!(sim.velocity(), cli.velocity(), "step {i}");
+        assert_eq!(sim.points(), cli.points(), "step {i}");
+        assert_eq!(sim.diagnostics().looped.as_ref().unwrap().flow, cli.diagnostics().looped.as_ref().unwrap().flow);
+    }
+    // the running mean is over the warm run only: the mean of its 20 flows
+    let d = m.run.as_ref().unwrap().sim.diagnostics().clone();
+    assert!((d.t - 20.0 * dt).abs() < 1e-12 && d.step == 20);
+    let l = d.looped.unwrap();
+    assert_eq!(l.mean_flow, l.flow_integral / d.t);
+    // and the instance takes back its own state
+    let s = m.save(&log).unwrap();
+    m.restore(&s, Phase::Running, &log).unwrap();
+}
+
+#[test]
+fn inputs_set_by_the_user_apply_from_the_start_of_a_warm_start() {
+    let log = Logger::silent();
+    let values = [
+        (Var::InitialState, Value::String(shipped("fast_loop_t20.json.gz"))),
+        (Var::Frequency, Value::Real(3.0)),
+        (Var::PressureHead, Value::Real(10.0)),
+    ];
+    let mut m = model_with("fast_loop", &values);
+    m.exit_initialization(&log).unwrap();
+    let sim = &m.run.as_ref().unwrap().sim;
+    assert_eq!((sim.forcing().frequency, sim.pressure_head()), (3.0, 10.0));
+    let phase0 = sim.diagnostics().phase;
+    let dt = Scene::fast_loop().dt;
+    m.do_step(0.0, dt, &log).unwrap();
+    let d = m.run.as_ref().unwrap().sim.diagnostics();
+    assert_eq!(d.looped.as_ref().unwrap().dp, 10.0);
+    assert!((d.phase - phase0 - 3.0 * dt).abs() < 1e-12, "the phase moves at 3 Hz: {} -> {}", phase0, d.phase);
+}
+
+/// Initialization refuses the file with a message that says `says`; the
+/// instance stays in initialization mode and starts from rest once the file is
+/// taken away.
+fn warm_start_refused(scene: &str, file: &str, says: &[&str]) {
+    let log = Logger::silent();
+    let mut m = model_with(scene, &[(Var::InitialState, Value::String(file.into()))]);
+    let e = m.exit_initialization(&log).unwrap_err();
+    for w in says {
+        assert!(e.message.contains(w), "{w}: {}", e.message);
+    }
+    assert!(e.message.contains("`initial_state`"), "{}", e.message);
+    m.set(&[(Var::InitialState as usize, Value::String(String::new()))], Phase::Setup, &log).unwrap();
+    m.exit_initialization(&log).unwrap();
+    m.do_step(0.0, 0.004, &log).unwrap();
+}
+
+#[test]
+fn a_state_of_another_scene_is_refused_naming_what_differs() {
+    // a CLI state: the grid and the parts tell
+    warm_start_refused("fast_loop", &shipped("paper_loop_t20.json.gz"), &["grid 16 x 16 x 128", "a state of a larger scene"]);
+    warm_start_refused("paper_loop", &shipped("fast_loop_t20.json.gz"), &["grid 16 x 16 x 128", "32 x 32 x 256"]);
+    warm_start_refused("fast", &shipped("fast_loop_t20.json.gz"), &["parts", "baffle"]);
+    // an FMU state: its scene tells, key by key
+    let log = Logger::silent();
+    let mut m = model_with("fast_loop", &[(Var::KappaT, Value::Real(3000.0))]);
+    m.exit_initialization(&log).unwrap();
+    m.do_step(0.0, 0.004, &log).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("kappa.fmustate");
+    std::fs::write(&file, serialized(&mut m)).unwrap();
+    warm_start_refused("fast_loop", file.to_str().unwrap(), &["kappa_t: the state's 3000.0, this run's 2000.0"]);
+    // ... and taken on the scene it is of
+    let mut w = model_with("fast_loop", &[(Var::KappaT, Value::Real(3000.0)), (Var::InitialState, Value::String(file.to_str().unwrap().into()))]);
+    w.exit_initialization(&log).unwrap();
+    assert_eq!(w.run.as_ref().unwrap().sim.velocity(), m.run.as_ref().unwrap().sim.velocity());
+}
+
+/// The model's state as fmi2SerializeFMUstate writes it.
+fn serialized(m: &mut TubePump) -> Vec<u8> {
+    crate::fmi::instance::write_serialized_state::<TubePump>(m.save(&Logger::silent()).unwrap(), m.time())
+}
+
+#[test]
+fn a_damaged_truncated_or_oversized_gzip_state_is_refused_and_the_instance_lives() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read(shipped("fast_loop_t20.json.gz")).unwrap();
+    let cut = dir.path().join("cut.json.gz");
+    std::fs::write(&cut, &good[..good.len() / 2]).unwrap();
+    warm_start_refused("fast_loop", cut.to_str().unwrap(), &["not a whole gzip file"]);
+    let mut bad = good.clone();
+    for b in &mut bad[1000..1100] {
+        *b ^= 0x5a;
+    }
+    let damaged = dir.path().join("damaged.json.gz");
+    std::fs::write(&damaged, &bad).unwrap();
+    warm_start_refused("fast_loop", damaged.to_str().unwrap(), &["not a whole gzip file"]);
+    // 200 MB of spaces in 200 kB: unpacking stops at the bound
+    let mut z = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    let spaces = vec![b' '; 1 << 20];
+    for _ in 0..200 {
+        z.write_all(&spaces).unwrap();
+    }
+    let bomb = dir.path().join("bomb.json.gz");
+    std::fs::write(&bomb, z.finish().unwrap()).unwrap();
+    warm_start_refused("fast_loop", bomb.to_str().unwrap(), &["unpacks to more than a state of this scene's (grid 16 x 16 x 128", "unpacking stopped there"]);
+    let junk = dir.path().join("junk");
+    std::fs::write(&junk, b"hello").unwrap();
+    warm_start_refused("fast_loop", junk.to_str().unwrap(), &["neither a serialized FMU state"]);
+}
+
+#[test]
+fn an_initial_state_that_is_no_file_is_refused_when_set_naming_the_shipped_ones() {
+    let log = Logger::silent();
+    let mut m = TubePump::instantiate(None);
+    let e = m.set(&[(Var::InitialState as usize, Value::String("nowhere.json".into()))], Phase::Setup, &log).unwrap_err();
+    assert!(e.message.contains("`initial_state`") && e.message.contains("nowhere.json"), "{}", e.message);
 }

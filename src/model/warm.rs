@@ -30,10 +30,19 @@ pub const SHIPPED_DIR: &str = "states";
 /// number 40 bytes and 1 MiB for the rest. A state larger than that is not one
 /// of this scene, and the file is never read or unpacked past it: the FMU runs
 /// in another program's process, whose memory a file must not exhaust.
-pub fn size_bound(fresh: &State) -> u64 {
+pub fn size_bound(fresh: &State) -> Bound {
     let d = &fresh.diagnostics;
     let numbers = 3 * fresh.u[0].len() + 3 * fresh.points.len() + 3 * fresh.tracers.len() + 16 * d.flux.len() + 256;
-    (numbers as u64).saturating_mul(40).saturating_add(1 << 20)
+    Bound {
+        bytes: (numbers as u64).saturating_mul(40).saturating_add(1 << 20),
+        what: format!("this scene's (grid {} x {} x {}, {} points)", fresh.nx, fresh.ny, fresh.nz, fresh.points.len()),
+    }
+}
+
+/// The most bytes a state may have, and whose bound it is (for the message).
+pub struct Bound {
+    pub bytes: u64,
+    pub what: String,
 }
 
 /// The file `initial_state` names: in the resources folder first, then as a path.
@@ -62,11 +71,13 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> 
 }
 
 /// The file's bytes, unpacked if gzip-compressed, at most `limit` of them.
-pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
+pub fn read_bounded(path: &Path, bound: &Bound) -> Result<Vec<u8>, String> {
+    let limit = bound.bytes;
+    let larger = || format!("more than a state of {} can have ({limit} bytes): a state of a larger scene, or no state", bound.what);
     let file = std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
     let len = file.metadata().map_err(|e| format!("cannot read {}: {e}", path.display()))?.len();
     if len > limit {
-        return Err(format!("{} has {len} bytes, more than a state of this scene can have ({limit})", path.display()));
+        return Err(format!("{} has {len} bytes, {}", path.display(), larger()));
     }
     let mut raw = Vec::with_capacity(len as usize);
     file.take(limit).read_to_end(&mut raw).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
@@ -79,10 +90,7 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
         .read_to_end(&mut out)
         .map_err(|e| format!("{} is not a whole gzip file (damaged or cut short): {e}", path.display()))?;
     if out.len() as u64 > limit {
-        return Err(format!(
-            "{} unpacks to more than {limit} bytes, more than a state of this scene can have; unpacking stopped there",
-            path.display()
-        ));
+        return Err(format!("{} unpacks to {}; unpacking stopped there", path.display(), larger()));
     }
     Ok(out)
 }
@@ -167,7 +175,7 @@ pub fn start_from(name: &str, resources: Option<&Path>, sim: &mut Simulation) ->
     let fresh = sim.save_state();
     let path = resolve(name, resources)?;
     let whose = |e: String| format!("`initial_state` = {}: {e}", short(name));
-    let bytes = read_bounded(&path, size_bound(&fresh)).map_err(whose)?;
+    let bytes = read_bounded(&path, &size_bound(&fresh)).map_err(whose)?;
     let (saved, scene) = parse(&bytes, resources).map_err(whose)?;
     if let Some(scene) = scene {
         let diff = scene_differences(&scene, sim.scene());

@@ -248,3 +248,52 @@ def test_a_name_or_guid_that_is_not_utf8_gets_that_reason(md, unzipdir):
     assert "fmuGUID" in text and "not valid UTF-8" in text, text
     conftest._MESSAGES[name] = None
     conftest._MESSAGES["utf8-guid"] = None
+
+
+def _volume0_span(s, md):
+    """Where the stepped state's volume0 lies in its payload: at t = 0 the
+    diagnostics hold volume = volume0 and volume_change = 0, three doubles in a
+    row (postcard writes fields in order); volume0 keeps its bytes after steps."""
+    t0 = slave_state_at_start(s, md)
+    for i in range(0, len(t0) - 24):
+        if t0[i:i + 8] == t0[i + 8:i + 16] and t0[i + 16:i + 24] == bytes(8) and t0[i:i + 8] != bytes(8):
+            v0 = t0[i + 8:i + 16]
+            break
+    else:
+        raise AssertionError("no volume, volume0, 0 in the state at t = 0")
+    return v0
+
+
+def slave_state_at_start(s, md):
+    st = s.fmu.getFMUstate()
+    data = SerializedState(bytes(s.fmu.serializeFMUstate(st)), md).payload
+    s.fmu.freeFMUstate(st)
+    return data
+
+
+def test_a_well_formed_state_with_a_rewritten_field_is_checked_as_the_calls_it_stands_for(slave, core_ready, md):
+    s = slave()
+    s.initialize(scene="fast", threads=1)
+    v0 = _volume0_span(s, md)
+    for _ in range(3):
+        s.step(0.004)
+    st = SerializedState(_state_bytes(s), md)
+    # (a) a running simulation under the mode byte of an instance not yet initialized
+    for mode in ("instantiated", "initializationMode"):
+        _refused(s, st.bytes(mode=MODES[mode]), says=["not yet initialized", "3 steps"])
+    # (b) a head on a scene without a baffle, as fmi2SetReal refuses it
+    _refused(s, st.bytes(payload=st.with_field("pressure_head", 1e4)), says=["10000", "baffle"])
+    # (c) a rest volume of 0: the scene's volume0 is what it is
+    assert st.payload.count(v0) == 1
+    _refused(s, st.bytes(payload=st.payload.replace(v0, bytes(8))), says=["volume0"])
+    # the last successful time is the model's time
+    _refused(s, st.bytes(last_successful_time=st.last_successful_time + 0.004), says=["last successful time"])
+    # the state as it was still goes in, and the instance takes back its own next state
+    state = s.fmu.deSerializeFMUstate(st.bytes())
+    s.fmu.setFMUstate(state)
+    s.step(0.004)
+    assert all(finite(x) for x in s.outputs().values())
+    nxt = s.fmu.getFMUstate()
+    s.fmu.setFMUstate(nxt)
+    s.fmu.freeFMUstate(state)
+    s.fmu.freeFMUstate(nxt)
