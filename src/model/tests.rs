@@ -461,7 +461,7 @@ fn a_warm_start_steps_on_bit_identically_to_the_cli_restoring_the_state() {
         Value::Real(x) => x,
         v => panic!("{v:?}"),
     };
-    assert_eq!(flow(&mut m, Var::LoopFlow), saved.diagnostics.looped.as_ref().unwrap().flow);
+    assert_eq!(flow(&mut m, Var::LoopFlow), saved.diagnostics.sealed_loop.as_ref().unwrap().flow);
     assert_eq!(flow(&mut m, Var::MeanLoopFlow), 0.0);
     let dt = Scene::fast_loop().dt;
     for i in 0..20 {
@@ -470,12 +470,12 @@ fn a_warm_start_steps_on_bit_identically_to_the_cli_restoring_the_state() {
         let sim = &m.run.as_ref().unwrap().sim;
         assert_eq!(sim.velocity(), cli.velocity(), "step {i}");
         assert_eq!(sim.points(), cli.points(), "step {i}");
-        assert_eq!(sim.diagnostics().looped.as_ref().unwrap().flow, cli.diagnostics().looped.as_ref().unwrap().flow);
+        assert_eq!(sim.diagnostics().sealed_loop.as_ref().unwrap().flow, cli.diagnostics().sealed_loop.as_ref().unwrap().flow);
     }
     // the running mean is over the warm run only: the mean of its 20 flows
     let d = m.run.as_ref().unwrap().sim.diagnostics().clone();
     assert!((d.t - 20.0 * dt).abs() < 1e-12 && d.step == 20);
-    let l = d.looped.unwrap();
+    let l = d.sealed_loop.unwrap();
     assert_eq!(l.mean_flow, l.flow_integral / d.t);
     // and the instance takes back its own state
     let s = m.save(&log).unwrap();
@@ -498,7 +498,7 @@ fn inputs_set_by_the_user_apply_from_the_start_of_a_warm_start() {
     let dt = Scene::fast_loop().dt;
     m.do_step(0.0, dt, &log).unwrap();
     let d = m.run.as_ref().unwrap().sim.diagnostics();
-    assert_eq!(d.looped.as_ref().unwrap().dp, 10.0);
+    assert_eq!(d.sealed_loop.as_ref().unwrap().dp, 10.0);
     assert!((d.phase - phase0 - 3.0 * dt).abs() < 1e-12, "the phase moves at 3 Hz: {} -> {}", phase0, d.phase);
 }
 

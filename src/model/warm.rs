@@ -150,7 +150,7 @@ pub fn warm_state(saved: &State, fresh: &State) -> State {
         v.iter_mut().for_each(|x| *x = 0.0);
     }
     (d.wall_impulse_z, d.advection_impulse_z, d.work, d.cycle_work) = (0.0, 0.0, 0.0, 0.0);
-    if let Some(l) = d.looped.as_mut() {
+    if let Some(l) = d.sealed_loop.as_mut() {
         l.dp = fresh.pressure_head;
         (l.flow_integral, l.mean_flow, l.hydraulic_work, l.hydraulic_power) = (0.0, 0.0, 0.0, l.dp * l.flow);
         (l.cycle_flow, l.cycle_max_flow, l.cycle_min_flow, l.cycle_pulsatility, l.cycle_reverse_fraction) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -164,7 +164,7 @@ pub fn warm_state(saved: &State, fresh: &State) -> State {
         last_flux_integral: vec![0.0; d.flux.len()],
         last_work: 0.0,
         cycle_index: (saved.phase + 1e-9).floor() as i64,
-        looped: d.looped.as_ref().map(|_| LoopCycle::fresh(0.0, 0.0)),
+        sealed_loop: d.sealed_loop.as_ref().map(|_| LoopCycle::fresh(0.0, 0.0)),
     };
     w
 }
