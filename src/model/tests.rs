@@ -329,7 +329,11 @@ fn rewrites(x: &serde_json::Value) -> Vec<serde_json::Value> {
     match x {
         J::Number(n) => {
             let f = n.as_f64().unwrap();
-            [0.0, -f - 1.0, 2.0 * f + 1.0, 1e4, 1e300, -1e300].into_iter().map(J::from).chain(n.as_u64().map(|u| J::from(u + 1))).collect()
+            [0.0, -f - 1.0, 2.0 * f + 1.0, 1e4, 1e300, -1e300]
+                .into_iter()
+                .map(J::from)
+                .chain(n.as_u64().map(|u| J::from(u + 1)))
+                .collect()
         }
         J::Bool(b) => vec![J::Bool(!b)],
         J::String(s) => vec![J::from(""), J::from(format!("{s}x")), J::from(s.replacen("0.", "0.3", 1))],
@@ -534,7 +538,10 @@ fn a_state_of_another_scene_is_refused_naming_what_differs() {
     std::fs::write(&file, serialized(&mut m)).unwrap();
     warm_start_refused("fast_loop", file.to_str().unwrap(), &["kappa_t: the state's 3000.0, this run's 2000.0"]);
     // ... and taken on the scene it is of
-    let mut w = model_with("fast_loop", &[(Var::KappaT, Value::Real(3000.0)), (Var::InitialState, Value::String(file.to_str().unwrap().into()))]);
+    let mut w = model_with(
+        "fast_loop",
+        &[(Var::KappaT, Value::Real(3000.0)), (Var::InitialState, Value::String(file.to_str().unwrap().into()))],
+    );
     w.exit_initialization(&log).unwrap();
     assert_eq!(w.run.as_ref().unwrap().sim.velocity(), m.run.as_ref().unwrap().sim.velocity());
 }
@@ -567,7 +574,11 @@ fn a_damaged_truncated_or_oversized_gzip_state_is_refused_and_the_instance_lives
     }
     let bomb = dir.path().join("bomb.json.gz");
     std::fs::write(&bomb, z.finish().unwrap()).unwrap();
-    warm_start_refused("fast_loop", bomb.to_str().unwrap(), &["unpacks to more than a state of this scene's (grid 16 x 16 x 128", "unpacking stopped there"]);
+    warm_start_refused(
+        "fast_loop",
+        bomb.to_str().unwrap(),
+        &["unpacks to more than a state of this scene's (grid 16 x 16 x 128", "unpacking stopped there"],
+    );
     let junk = dir.path().join("junk");
     std::fs::write(&junk, b"hello").unwrap();
     warm_start_refused("fast_loop", junk.to_str().unwrap(), &["neither a serialized FMU state"]);

@@ -73,7 +73,8 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> 
 /// The file's bytes, unpacked if gzip-compressed, at most `limit` of them.
 pub fn read_bounded(path: &Path, bound: &Bound) -> Result<Vec<u8>, String> {
     let limit = bound.bytes;
-    let larger = || format!("more than a state of {} can have ({limit} bytes): a state of a larger scene, or no state", bound.what);
+    let larger =
+        || format!("more than a state of {} can have ({limit} bytes): a state of a larger scene, or no state", bound.what);
     let file = std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
     let len = file.metadata().map_err(|e| format!("cannot read {}: {e}", path.display()))?.len();
     if len > limit {
@@ -153,7 +154,8 @@ pub fn warm_state(saved: &State, fresh: &State) -> State {
     if let Some(l) = d.sealed_loop.as_mut() {
         l.dp = fresh.pressure_head;
         (l.flow_integral, l.mean_flow, l.hydraulic_work, l.hydraulic_power) = (0.0, 0.0, 0.0, l.dp * l.flow);
-        (l.cycle_flow, l.cycle_max_flow, l.cycle_min_flow, l.cycle_pulsatility, l.cycle_reverse_fraction) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        (l.cycle_flow, l.cycle_max_flow, l.cycle_min_flow, l.cycle_pulsatility, l.cycle_reverse_fraction) =
+            (0.0, 0.0, 0.0, 0.0, 0.0);
         l.cycle_hydraulic_work = 0.0;
     }
     // The start time is a cycle mark, as t = 0 is from rest: the first cycle_*
