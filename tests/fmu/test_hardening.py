@@ -133,7 +133,7 @@ def test_serialized_states_have_a_length_and_a_checksum(stepped, md):
         ("amplitude", 5.0, ["`amplitude`", "5"]),
         ("duty", -1.0, ["`duty`", "-1"]),
         ("time", math.nan, ["time", "NaN"]),
-        ("time", 7.0, ["communication time"]),
+        ("time", 7.0, ["last successful time 0.06 s", "model's time 7 s"]),
         ("mu", 0.03, ["`mu`", "not the one its simulation was built from"]),
         ("scheme", "typical", ["`scheme`", "not the one its simulation was built from"]),
         ("scene", "nowhere", ["`scene`", "nowhere"]),

@@ -91,7 +91,7 @@ def test_a_bad_gzip_is_refused_with_the_reason_and_the_instance_lives(slave, unz
 
 def test_an_initial_state_that_is_no_file_is_refused_when_set(slave):
     s = slave()
-    assert s.status_of(s.set, initial_state="states/none.json.gz") == ERROR
+    assert s.status_of(lambda: s.set(initial_state="states/none.json.gz")) == ERROR
     message = s.last_message()
     assert "`initial_state`" in message and FAST_LOOP in message, message
 
