@@ -27,7 +27,7 @@ def warm_cycles(seconds):
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(FMU)), modelIdentifier="TubePump", instanceName="warm")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
-    fmu.setString([vr["scene"], vr["initial_state"]], [b"fast_loop", b"states/fast_loop_t20.json.gz"])
+    fmu.setString([vr["scene"], vr["initial_state"]], ["fast_loop", "states/fast_loop_t20.json.gz"])
     fmu.setInteger([vr["threads"]], [1])
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
