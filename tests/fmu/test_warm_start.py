@@ -38,8 +38,9 @@ def test_the_shipped_states_are_in_the_fmu(unzipdir):
     assert names == ["fast_loop_t20.json.gz", "paper_f4_t10.json.gz", "paper_loop_t20.json.gz"]
 
 
-@pytest.mark.skipif(not CLI.exists(), reason="the CLI (cargo build --release) is needed to compare with")
 def test_a_warm_start_steps_on_as_the_cli_does_from_the_same_state(slave, unzipdir, tmp_path):
+    # the README's test command builds the CLI (cargo test --release --workspace) before these tests
+    assert CLI.exists(), f"{CLI} is needed to compare with: cargo build --release"
     state = json.load(gzip.open(pathlib.Path(unzipdir) / "resources" / FAST_LOOP))
     plain = tmp_path / "state.json"
     plain.write_text(json.dumps(state))
