@@ -160,14 +160,12 @@ def slave(md, unzipdir):
 
 @pytest.fixture(scope="session")
 def core_ready(md, unzipdir):
-    """Skips stepping tests while the simulation core is still a stub."""
+    """The fast scene initializes: the stepping tests fail at once, with the FMU's messages, if not."""
     s = Slave(md, unzipdir, name="probe")
     try:
         s.initialize(scene="fast", threads=1)
     except FMICallException:
         text = " ".join(m for _, _, m in s.messages)
-        if "not yet implemented" in text:
-            pytest.skip("the simulation core is not implemented yet (Simulation::new is todo!())")
         raise AssertionError(f"the fast scene does not initialize: {text}")
     finally:
         s.fmu.fmi2FreeInstance(s.fmu.component)
