@@ -352,6 +352,17 @@
       description="Warm start: a saved state the run starts from instead of rest (empty: rest). A file in the FMU's resources folder (states/paper_loop_t20.json.gz, states/fast_loop_t20.json.gz, states/paper_f4_t10.json.gz are shipped) or a path: a serialized FMU state (fmi2SerializeFMUstate) or a CLI state (tubepump run --save-state), each optionally gzip-compressed. It must be a state of this scene (refused otherwise, naming what differs); it keeps the fluid, the wall and the forcing phase, while time, running means and cycle marks start anew at the start time, and inputs set by the user apply from the start (docs/fmu.md).">
       <String start=""/>
     </ScalarVariable>
+
+    <!-- 62, 63: step means (docs/coupling.md "Step-mean flows"), appended so the
+         ModelStructure indices above stay as they were -->
+    <ScalarVariable name="step_loop_flow" valueReference="62" causality="output" variability="continuous" initial="calculated"
+      description="Loop flow averaged over the last fmi2DoStep: the volume that went round the loop during it (every substep) over its length (0 before the first step and on an open scene). The flow to hand to a compartment: the exchange then conserves volume, where the sampled loop_flow does not">
+      <Real unit="cm3/s" displayUnit="mL/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="step_net_flow" valueReference="63" causality="output" variability="continuous" initial="calculated"
+      description="Flux at the right end of the tube (the last station) averaged over the last fmi2DoStep: the volume that crossed it during the step (every substep) over its length (0 before the first step)">
+      <Real unit="cm3/s"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -393,6 +404,8 @@
       <Unknown index="65" dependencies=""/> <!-- baffle_displacement -->
       <Unknown index="66" dependencies=""/> <!-- baffle_displacement_min -->
       <Unknown index="67" dependencies=""/> <!-- baffle_displacement_max -->
+      <Unknown index="70" dependencies=""/> <!-- step_loop_flow -->
+      <Unknown index="71" dependencies=""/> <!-- step_net_flow -->
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/> <!-- net_flow -->
@@ -446,6 +459,8 @@
       <Unknown index="65"/> <!-- baffle_displacement -->
       <Unknown index="66"/> <!-- baffle_displacement_min -->
       <Unknown index="67"/> <!-- baffle_displacement_max -->
+      <Unknown index="70"/> <!-- step_loop_flow -->
+      <Unknown index="71"/> <!-- step_net_flow -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -106,6 +106,12 @@ impl Outputs for View<'_> {
     fn cycles(&self) -> i32 {
         int(self.sim.diagnostics().cycles)
     }
+    fn step_loop_flow(&self) -> f64 {
+        self.last.loop_flow
+    }
+    fn step_net_flow(&self) -> f64 {
+        self.last.net_flow
+    }
     fn substeps(&self) -> i32 {
         self.last.substeps
     }

@@ -30,6 +30,8 @@ pub(super) fn check_alone(s: &Snapshot, phase: Phase, resources: Option<&Path>) 
         return Err(format!("the state's last step has {} substeps and {} retries", s.last.substeps, s.last.retries));
     }
     finite("mixing entropy rate", s.last.entropy_rate)?;
+    finite("step-mean loop flow", s.last.loop_flow)?;
+    finite("step-mean net flow", s.last.net_flow)?;
     let Some(rs) = &s.run else {
         if phase == Phase::Running {
             return Err("the state is of an initialized FMU but holds no simulation".into());

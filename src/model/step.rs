@@ -34,6 +34,20 @@ pub struct LastStep {
     pub retries: i32,
     /// dS/dt over the step, 1/s
     pub entropy_rate: f64,
+    /// The loop's flow and the tube's right-end flux as means over the step:
+    /// the volume that crossed during it (the difference of the running
+    /// integrals, which take every substep, docs/method.md 7 and 9) over its
+    /// length, cm^3/s. A master that hands these on passes on the volume the
+    /// pump moved; the last substep's sample does not.
+    pub loop_flow: f64,
+    pub net_flow: f64,
+}
+
+/// The running integrals of the loop's flow and of the right-end flux, cm^3
+/// (0 where the scene has no baffle or no stations).
+fn flow_integrals(sim: &crate::Simulation) -> (f64, f64) {
+    let d = sim.diagnostics();
+    (d.sealed_loop.as_ref().map_or(0.0, |l| l.flow_integral), d.flux_integral.last().copied().unwrap_or(0.0))
 }
 
 /// The communication step asked for.
@@ -153,6 +167,7 @@ impl Run {
         let n0 = needed as u64;
         self.sim.save_state_into(&mut self.step_start);
         let entropy0 = self.sim.diagnostics().entropy;
+        let (loop0, net0) = flow_integrals(&self.sim);
         let mut failure: Option<(Error, u64)> = None;
         let mut used = 0u64;
         let mut out_of_room = None;
@@ -191,7 +206,14 @@ impl Run {
                         (Some(a), Some(b)) => (b - a) / h,
                         _ => 0.0,
                     };
-                    return Ok(LastStep { substeps: n.min(i32::MAX as u64) as i32, retries: attempt as i32, entropy_rate });
+                    let (loop1, net1) = flow_integrals(&self.sim);
+                    return Ok(LastStep {
+                        substeps: n.min(i32::MAX as u64) as i32,
+                        retries: attempt as i32,
+                        entropy_rate,
+                        loop_flow: (loop1 - loop0) / h,
+                        net_flow: (net1 - net0) / h,
+                    });
                 }
                 Err(e @ Error::Unstable { .. }) => failure = Some((e, n)),
                 Err(error) => {

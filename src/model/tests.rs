@@ -591,3 +591,55 @@ fn an_initial_state_that_is_no_file_is_refused_when_set_naming_the_shipped_ones(
     let e = m.set(&[(Var::InitialState as usize, Value::String("nowhere.json".into()))], Phase::Setup, &log).unwrap_err();
     assert!(e.message.contains("`initial_state`") && e.message.contains("nowhere.json"), "{}", e.message);
 }
+
+fn fast_loop_model(log: &Logger) -> TubePump {
+    let mut m = TubePump::instantiate(None);
+    let values = [(Var::Scene as usize, Value::String("fast_loop".into())), (Var::Threads as usize, Value::Integer(1))];
+    m.set(&values, Phase::Setup, log).unwrap();
+    m.exit_initialization(log).unwrap();
+    m
+}
+
+fn real(m: &mut TubePump, var: Var, log: &Logger) -> f64 {
+    match m.get(var as usize, log).unwrap() {
+        Value::Real(x) => x,
+        v => panic!("{v:?}"),
+    }
+}
+
+/// The step means are the volume over the step divided by its length, every
+/// substep counted: the same as a run of one-substep steps summed by hand, and
+/// not the last substep's sample.
+#[test]
+fn step_mean_flows_are_the_volume_of_every_substep_over_the_step() {
+    let log = Logger::silent();
+    let (mut coarse, mut fine) = (fast_loop_model(&log), fast_loop_model(&log));
+    let (big, dt) = (0.01, 0.0005);
+    assert_eq!(real(&mut coarse, Var::StepLoopFlow, &log), 0.0, "0 before the first step");
+    let mut t = 0.0;
+    let mut sample_differs = 0.0f64;
+    for k in 0..5 {
+        coarse.do_step(k as f64 * big, big, &log).unwrap();
+        assert_eq!(coarse.last.substeps, 20);
+        let (mut volume_loop, mut volume_net) = (0.0, 0.0);
+        for _ in 0..20 {
+            fine.do_step(t, dt, &log).unwrap();
+            t += dt;
+            volume_loop += dt * real(&mut fine, Var::LoopFlow, &log);
+            volume_net += dt * real(&mut fine, Var::NetFlow, &log);
+            // one substep: its mean is its sample
+            assert_eq!(real(&mut fine, Var::StepLoopFlow, &log), real(&mut fine, Var::LoopFlow, &log));
+        }
+        let (q_loop, q_net) = (real(&mut coarse, Var::StepLoopFlow, &log), real(&mut coarse, Var::StepNetFlow, &log));
+        // the fine run's substeps are dt and the coarse run's 0.01/20: equal to rounding
+        assert!((q_loop - volume_loop / big).abs() <= 1e-9 * (1.0 + q_loop.abs()), "step {k}: {q_loop} vs {}", volume_loop / big);
+        assert!((q_net - volume_net / big).abs() <= 1e-9 * (1.0 + q_net.abs()), "step {k}: {q_net} vs {}", volume_net / big);
+        sample_differs = sample_differs.max((q_loop - real(&mut coarse, Var::LoopFlow, &log)).abs());
+    }
+    assert!(sample_differs > 1e-3, "the step mean is not the sample: largest difference {sample_differs}");
+    // and it travels with the state
+    let s = coarse.save(&log).unwrap();
+    let mut other = fast_loop_model(&log);
+    other.restore(&s, Phase::Running, &log).unwrap();
+    assert_eq!(real(&mut other, Var::StepLoopFlow, &log), real(&mut coarse, Var::StepLoopFlow, &log));
+}
