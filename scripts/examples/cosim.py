@@ -9,7 +9,7 @@ source the OSP file and the SSP package are written from.
 
 Jacobi: at each communication point t_n both FMUs' outputs are read, handed to
 the other along coupled_system.CONNECTIONS (pump: pressure_head <- Windkessel's
-pressure_head; Windkessel: flow <- pump's loop_flow), and both step from t_n to
+pressure_head; Windkessel: flow <- pump's step_loop_flow), and both step from t_n to
 t_n + H with those inputs held. This is what libcosim's fixed-step algorithm
 does, so the two masters take the same steps (docs/coupling.md).
 
@@ -177,7 +177,7 @@ def explicit(p, w, H, t_end, record=None, connections=None):
     """Jacobi exchange with communication step H from t = 0 to t_end along
     `connections` (coupled_system.CONNECTIONS unless given: (from, output, to,
     input) with components "pump" and "windkessel"). Returns arrays t, Q (the
-    flow handed to the Windkessel: loop_flow), dp (the head handed to the pump),
+    flow handed to the Windkessel: step_loop_flow), dp (the head handed to the pump),
     and any `record` outputs of the Windkessel. Stops with Discarded (the FMU's
     message) at the first call an FMU refuses: a head or flow out of range, a
     discarded step."""

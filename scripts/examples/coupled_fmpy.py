@@ -53,7 +53,7 @@ def main():
         f"dp = {pm.mean():.4f} +- {pm.std():.4f} dyne/cm2, dp/(R Q) = {pm.mean() / (a.R * qm.mean()):.4f}"
     )
     if a.csv:
-        np.savetxt(a.csv, np.column_stack([r["t"], r["Q"], r["dp"]]), delimiter=",", header="t_s,loop_flow_cm3_s,pressure_head_dyne_cm2", comments="")
+        np.savetxt(a.csv, np.column_stack([r["t"], r["Q"], r["dp"]]), delimiter=",", header="t_s,step_loop_flow_cm3_s,pressure_head_dyne_cm2", comments="")
     p.free()
     w.free()
     cosim.cleanup()

@@ -2,7 +2,7 @@
 Platform's co-simulation library, through libcosimpy from PyPI), from an
 OspSystemStructure.xml or from the SSP package build/TubePump_Windkessel.ssp,
 both written by coupled_system.py (the two FMUs, their parameter values, the
-connections loop_flow -> flow, pressure_head -> pressure_head). libcosim's
+connections step_loop_flow -> flow, pressure_head -> pressure_head). libcosim's
 fixedStep algorithm steps every FMU from t_n to t_n + H with the inputs it had
 at t_n (a Jacobi exchange), like scripts/examples/cosim.py's `explicit`.
 
@@ -67,7 +67,7 @@ def run_ssp(path, H, t_end, log_level="WARNING"):
 
 def run_execution(ex, H, t_end):
     """Steps a libcosim execution of the system to t_end; returns t, Q (the
-    flow handed to the Windkessel: the pump's loop_flow), dp (the head handed to
+    flow handed to the Windkessel: the pump's step_loop_flow), dp (the head handed to
     the pump) at every communication point after the first. Raises Stopped when
     a step fails."""
     from libcosimpy.CosimObserver import CosimObserver

@@ -49,9 +49,13 @@ PARAMETERS = {
 }
 
 # (from component, output, to component, input): the pump's flow fills the
-# Windkessel, whose head is the one the pump works against.
+# Windkessel, whose head is the one the pump works against. The flow is the
+# step mean (the volume the pump moved over the last step over its length), so
+# the Windkessel is handed exactly the volume the pump moved; the sampled
+# `loop_flow` would hand it the last substep's flow held over the step
+# (docs/coupling.md "Step-mean flows").
 CONNECTIONS = (
-    ("pump", "loop_flow", "windkessel", "flow"),
+    ("pump", "step_loop_flow", "windkessel", "flow"),
     ("windkessel", "pressure_head", "pump", "pressure_head"),
 )
 
@@ -229,7 +233,7 @@ def ssd(step=STEP, stop=STOP, overrides=None):
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<ssd:SystemStructureDescription {_xmlns("ssd", "ssc", "ssv", "osp")} version="1.0" name={quoteattr(NAME)}>',
-        f'  <ssd:System name={quoteattr(NAME)} description="TubePump (a sealed loop scene) working against a Windkessel: loop_flow fills the compliance, whose head the pump works against">',
+        f'  <ssd:System name={quoteattr(NAME)} description="TubePump (a sealed loop scene) working against a Windkessel: its step-mean loop flow fills the compliance, whose head the pump works against">',
         "    <ssd:Elements>",
     ]
     units = {}

@@ -627,8 +627,9 @@ fn step_mean_flows_are_the_volume_of_every_substep_over_the_step() {
             t += dt;
             volume_loop += dt * real(&mut fine, Var::LoopFlow, &log);
             volume_net += dt * real(&mut fine, Var::NetFlow, &log);
-            // one substep: its mean is its sample
-            assert_eq!(real(&mut fine, Var::StepLoopFlow, &log), real(&mut fine, Var::LoopFlow, &log));
+            // one substep: its mean is its sample, to the rounding of (I + dt q - I)/dt
+            let (mean, sample) = (real(&mut fine, Var::StepLoopFlow, &log), real(&mut fine, Var::LoopFlow, &log));
+            assert!((mean - sample).abs() <= 1e-12, "{mean} vs {sample}");
         }
         let (q_loop, q_net) = (real(&mut coarse, Var::StepLoopFlow, &log), real(&mut coarse, Var::StepNetFlow, &log));
         // the fine run's substeps are dt and the coarse run's 0.01/20: equal to rounding

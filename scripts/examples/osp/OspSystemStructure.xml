@@ -20,7 +20,7 @@
   </Simulators>
   <Connections>
     <VariableConnection>
-      <Variable simulator="pump" name="loop_flow"/>
+      <Variable simulator="pump" name="step_loop_flow"/>
       <Variable simulator="windkessel" name="flow"/>
     </VariableConnection>
     <VariableConnection>
