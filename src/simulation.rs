@@ -129,13 +129,39 @@ impl Simulation {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::invalid("dt", dt, "a finite number > 0"));
         }
+        self.advance_on_pool(dt, None)
+    }
+
+    /// As [`Simulation::step_dt`], and `start` (three vectors, any content; sized
+    /// to the grid here if they are not) ends with the velocity the step started
+    /// from, u^n, whatever the step's outcome: the fluid step writes u^{n+1} into
+    /// `start`'s buffers and the two sets swap, so keeping u^n costs no copy. With
+    /// [`Simulation::save_state_but_velocity_into`] before it, `start` completes a
+    /// rollback point: the FMU's retry of an unstable step, taken at every step.
+    pub fn step_dt_keeping_velocity(&mut self, dt: f64, start: &mut [Vec<f64>; 3]) -> Result<(), Error> {
+        for (kept, u) in start.iter_mut().zip(&self.u) {
+            if kept.len() != u.len() {
+                *kept = vec![0.0; u.len()];
+            }
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            for (kept, u) in start.iter_mut().zip(&self.u) {
+                kept.copy_from_slice(u);
+            }
+            return Err(Error::invalid("dt", dt, "a finite number > 0"));
+        }
+        self.advance_on_pool(dt, Some(start))
+    }
+
+    /// One substep on the simulation's pool, if it has one; see `advance_one`.
+    fn advance_on_pool(&mut self, dt: f64, keep: Option<&mut [Vec<f64>; 3]>) -> Result<(), Error> {
         match self.pool.take() {
             Some(pool) => {
-                let r = pool.install(|| self.advance_one(dt));
+                let r = pool.install(|| self.advance_one(dt, keep));
                 self.pool = Some(pool);
                 r
             }
-            None => self.advance_one(dt),
+            None => self.advance_one(dt, keep),
         }
     }
 
@@ -152,7 +178,10 @@ impl Simulation {
         Ok(())
     }
 
-    fn advance_one(&mut self, dt: f64) -> Result<(), Error> {
+    /// One substep; with `keep`, u^{n+1} is written into its buffers and they
+    /// swap with the velocity's, so `keep` ends with u^n (the fluid step is the
+    /// only writer of u, and it runs whatever the step's outcome).
+    fn advance_one(&mut self, dt: f64, keep: Option<&mut [Vec<f64>; 3]>) -> Result<(), Error> {
         let mut laps = Laps::start();
         // (1) targets Z^n from the phase at t_n
         if let Some(p) = &self.pumping {
@@ -177,7 +206,14 @@ impl Simulation {
         // (4) fluid step to u^{n+1}, with the load -(dp/Lz) e_z on every node
         // added after the spreading (docs/method.md 9)
         self.solver.body_force = [0.0, 0.0, -self.pressure_head / self.grid.lz];
-        let stats = self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.stage_times);
+        let stats = match keep {
+            None => self.solver.step_timed(&mut self.u, &mut self.f, dt, &mut self.stage_times),
+            Some(keep) => {
+                let stats = self.solver.step_timed_into(&self.u, keep, &mut self.f, dt, &mut self.stage_times);
+                std::mem::swap(&mut self.u, keep);
+                stats
+            }
+        };
         laps = Laps::start();
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
         interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
@@ -318,6 +354,20 @@ impl Simulation {
     /// reused (no allocation once it has the right sizes): for a rollback point
     /// taken before every communication step.
     pub fn save_state_into(&self, s: &mut State) {
+        if s.parts.len() != self.scene.parts.names().len() {
+            s.parts = self.scene.parts.names().iter().map(|n| n.to_string()).collect();
+        }
+        for c in 0..3 {
+            s.u[c].clone_from(&self.u[c]);
+        }
+        self.save_state_but_velocity_into(s);
+    }
+
+    /// As [`Simulation::save_state_into`] but for the velocity (and the parts'
+    /// names, which a simulation never changes), into a state saved from this
+    /// simulation before; allocates nothing. The velocity comes from
+    /// [`Simulation::step_dt_keeping_velocity`], without a copy.
+    pub fn save_state_but_velocity_into(&self, s: &mut State) {
         s.version = STATE_VERSION;
         (s.nx, s.ny, s.nz) = (self.grid.nx, self.grid.ny, self.grid.nz);
         s.t = self.diag.t;
@@ -325,16 +375,10 @@ impl Simulation {
         s.phase = self.phase;
         (s.frequency, s.amplitude, s.duty) = (self.forcing.frequency, self.forcing.amplitude, self.forcing.duty);
         s.pressure_head = self.pressure_head;
-        if s.parts.len() != self.scene.parts.names().len() {
-            s.parts = self.scene.parts.names().iter().map(|n| n.to_string()).collect();
-        }
-        for c in 0..3 {
-            s.u[c].clone_from(&self.u[c]);
-        }
         s.points.clone_from(&self.structure.points);
         s.tracers.clone_from(&self.tracers);
-        s.diagnostics.clone_from(&self.diag);
-        s.cycle_marks.clone_from(&self.measures.marks);
+        s.diagnostics.copy_from(&self.diag);
+        s.cycle_marks.copy_from(&self.measures.marks);
     }
 
     /// Restores a state saved from a simulation of the same scene; continuing
@@ -384,8 +428,8 @@ impl Simulation {
         self.phase = s.phase;
         self.forcing = s.forcing();
         self.pressure_head = s.pressure_head;
-        self.diag.clone_from(&s.diagnostics);
-        self.measures.marks.clone_from(&s.cycle_marks);
+        self.diag.copy_from(&s.diagnostics);
+        self.measures.marks.copy_from(&s.cycle_marks);
         Ok(())
     }
 

@@ -93,6 +93,30 @@ pub struct Diagnostics {
     pub sealed_loop: Option<LoopDiagnostics>,
 }
 
+impl Diagnostics {
+    /// `*self = other.clone()`, reusing this one's vectors: no allocation once
+    /// they have their sizes (the derived `clone_from` allocates anew); for
+    /// the rollback point the FMU takes at every step. A new vector field does
+    /// not compile until it is listed here (`..*other` copies only `Copy` fields).
+    pub fn copy_from(&mut self, other: &Diagnostics) {
+        let reuse = |v: &mut Vec<f64>, from: &Vec<f64>| {
+            let mut v = std::mem::take(v);
+            v.clone_from(from);
+            v
+        };
+        *self = Diagnostics {
+            station_z: reuse(&mut self.station_z, &other.station_z),
+            flux: reuse(&mut self.flux, &other.flux),
+            flux_integral: reuse(&mut self.flux_integral, &other.flux_integral),
+            mean_flux: reuse(&mut self.mean_flux, &other.mean_flux),
+            cycle_mean_flux: reuse(&mut self.cycle_mean_flux, &other.cycle_mean_flux),
+            pumping_flux: reuse(&mut self.pumping_flux, &other.pumping_flux),
+            sealed_loop: other.sealed_loop.clone(),
+            ..*other
+        };
+    }
+}
+
 /// The sealed loop's measurements (docs/method.md 9), from u^{n+1}.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct LoopDiagnostics {
@@ -185,4 +209,14 @@ pub struct CycleMarks {
     /// `looped` in the state's JSON)
     #[serde(default, rename = "looped")]
     pub sealed_loop: Option<LoopCycle>,
+}
+
+impl CycleMarks {
+    /// `*self = other.clone()` without allocating once the vector has its size
+    /// (as [`Diagnostics::copy_from`]).
+    pub fn copy_from(&mut self, other: &CycleMarks) {
+        let mut last_flux_integral = std::mem::take(&mut self.last_flux_integral);
+        last_flux_integral.clone_from(&other.last_flux_integral);
+        *self = CycleMarks { last_flux_integral, sealed_loop: other.sealed_loop.clone(), ..*other };
+    }
 }

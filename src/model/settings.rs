@@ -72,7 +72,7 @@ impl Settings {
             .iter()
             .copied()
             .filter(|&v| shapes_simulation(v))
-            .find(|&v| self.values.get(v) != other.values.get(v) || self.user_set.has(v) != other.user_set.has(v))
+            .find(|&v| !same_value(&self.values, &other.values, v) || self.user_set.has(v) != other.user_set.has(v))
     }
 
     pub(super) fn builds_like(&self, other: &Settings) -> bool {
@@ -82,6 +82,16 @@ impl Settings {
     /// The forcing the inputs ask for.
     pub fn forcing(&self) -> Forcing {
         Forcing::new(self.values.frequency, self.values.amplitude, self.values.duty)
+    }
+}
+
+/// Whether `var` has the same value in both: asked at every fmi2Get*, so the
+/// strings are compared in place (`Values::get` would clone them).
+fn same_value(a: &Values, b: &Values, var: Var) -> bool {
+    match var {
+        Var::Scene => a.scene == b.scene,
+        Var::Scheme => a.scheme == b.scheme,
+        _ => a.get(var) == b.get(var),
     }
 }
 

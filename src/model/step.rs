@@ -165,7 +165,16 @@ impl Run {
             return Err(Box::new(StepFailure::TooManySubsteps { t, h, dt, needed, limit, grid: [scene.nx, scene.ny, scene.nz] }));
         }
         let n0 = needed as u64;
-        self.sim.save_state_into(&mut self.step_start);
+        // Checked before anything changes, so that a refused input finds the
+        // simulation as it was (the rollback point is not complete before the
+        // first substep).
+        if let Err(error) = self.sim.check_forcing(forcing).and_then(|()| self.sim.check_pressure_head(pressure_head)) {
+            return Err(Box::new(StepFailure::Input { t, error }));
+        }
+        // The rollback point: all but the velocity now, the velocity from the
+        // first substep of each attempt (its buffers swap in, no copy of the
+        // fields at every call).
+        self.sim.save_state_but_velocity_into(&mut self.step_start);
         let entropy0 = self.sim.diagnostics().entropy;
         let (loop0, net0) = flow_integrals(&self.sim);
         let mut failure: Option<(Error, u64)> = None;
@@ -187,18 +196,20 @@ impl Run {
                 ));
             }
             used += n;
-            let inputs = self.apply_inputs(forcing, pressure_head);
-            if let Err(error) = inputs {
-                self.sim.restore_state(&self.step_start).ok();
+            if let Err(error) = self.apply_inputs(forcing, pressure_head) {
+                // (checked above: not reached) the first attempt has not stepped yet
+                if attempt > 0 {
+                    self.sim.restore_state(&self.step_start).ok();
+                }
                 return Err(Box::new(StepFailure::Input { t, error }));
             }
             let sub = h / n as f64;
-            let mut result = Ok(());
-            for _ in 0..n {
-                result = self.sim.step_dt(sub);
+            let mut result = self.sim.step_dt_keeping_velocity(sub, &mut self.step_start.u);
+            for _ in 1..n {
                 if result.is_err() {
                     break;
                 }
+                result = self.sim.step_dt(sub);
             }
             match result {
                 Ok(()) => {

@@ -147,6 +147,35 @@ impl FluidSolver {
     /// `PlanesProjection`, `InverseZ`) to `times`.
     pub fn step_timed(&mut self, u: &mut [Vec<f64>; 3], force: &mut ForceDensity, dt: f64, times: &mut StageTimes) -> FieldStats {
         let mut laps = Laps::start();
+        let advection_force_z = self.solve(u, force, dt, times, &mut laps);
+        let stats = FieldStats { advection_force_z, ..self.inverse_all(u, true) };
+        laps.lap(times, Stage::InverseZ);
+        stats
+    }
+
+    /// As [`FluidSolver::step_timed`], but u^{n+1} goes to `out` (the grid's
+    /// size, any content: every value is written) and `u` keeps u^n; the result
+    /// is bit-identical to the step in place. A rollback point of u^n then
+    /// costs no copy (the FMU's step, `Simulation::step_dt_keeping_velocity`).
+    pub fn step_timed_into(
+        &mut self,
+        u: &[Vec<f64>; 3],
+        out: &mut [Vec<f64>; 3],
+        force: &mut ForceDensity,
+        dt: f64,
+        times: &mut StageTimes,
+    ) -> FieldStats {
+        let mut laps = Laps::start();
+        let advection_force_z = self.solve(u, force, dt, times, &mut laps);
+        let stats = FieldStats { advection_force_z, ..self.inverse_all(out, true) };
+        laps.lap(times, Stage::InverseZ);
+        stats
+    }
+
+    /// The step up to the spectra of u^{n+1} (stages `RhsZ`, `PlanesProjection`):
+    /// reads `u`, consumes `force`; returns the momentum per time the advection
+    /// adds along z.
+    fn solve(&mut self, u: &[Vec<f64>; 3], force: &mut ForceDensity, dt: f64, times: &mut StageTimes, laps: &mut Laps) -> f64 {
         let rho_dt = self.rho / dt;
         self.forward_rhs(u, force, rho_dt);
         laps.lap(times, Stage::RhsZ);
@@ -166,9 +195,7 @@ impl FluidSolver {
             }
         }
         laps.lap(times, Stage::PlanesProjection);
-        let stats = FieldStats { advection_force_z, ..self.inverse_all(u, true) };
-        laps.lap(times, Stage::InverseZ);
-        stats
+        advection_force_z
     }
 
     /// Transforms of the real fields `u` into the spectra (unnormalised),
