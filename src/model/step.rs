@@ -249,3 +249,44 @@ impl Run {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::fmi::{FmiModel, Logger, Phase, Value};
+    use crate::model::{TubePump, Var};
+    use crate::Simulation;
+
+    /// `fast` with dt = 0.03 s, too long for it (its flow soon needs substeps
+    /// of about 0.012 s), stepped at H = dt beside a core simulation that takes
+    /// the substeps each fmi2DoStep ended with: after every step, retried or
+    /// not, the two states are the same to the bit. A retry starts from the
+    /// rollback point the first substep left, so this also checks that point.
+    #[test]
+    fn a_retried_step_is_bit_identical_to_the_step_with_halved_substeps() {
+        let log = Logger::silent();
+        let mut m = TubePump::instantiate(None);
+        let set = [
+            (Var::Scene as usize, Value::String("fast".into())),
+            (Var::Threads as usize, Value::Integer(1)),
+            (Var::Dt as usize, Value::Real(0.03)),
+            (Var::MaxRetries as usize, Value::Integer(6)),
+        ];
+        m.set(&set, Phase::Setup, &log).unwrap();
+        m.exit_initialization(&log).unwrap();
+        let mut core = Simulation::new(m.effective_scene().unwrap()).unwrap();
+        let h = 0.03;
+        let mut retried = 0;
+        for k in 0..30 {
+            m.do_step(m.time(), h, &log).unwrap_or_else(|e| panic!("step {k}: {}", e.message));
+            let n = m.last.substeps as u64;
+            assert_eq!(n, 1 << m.last.retries, "step {k}");
+            for _ in 0..n {
+                core.step_dt(h / n as f64).unwrap();
+            }
+            let state = m.snapshot().run.unwrap().state;
+            assert!(state == core.save_state(), "step {k} ({} retries): the FMU's state is not the core's", m.last.retries);
+            retried += (m.last.retries > 0) as usize;
+        }
+        assert!(retried >= 2, "only {retried} retried steps: the test does not exercise the retry");
+    }
+}
