@@ -89,3 +89,43 @@ fn steps_of_the_sealed_loop_allocate_nothing() {
     assert_eq!(n, 0, "fast_loop: {n} allocations in 5 steps");
     assert!(sim.diagnostics().sealed_loop.is_some());
 }
+
+/// fmi2DoStep at H = dt (one substep a call, the shortest communication step)
+/// and reading every Real output after it, on the model behind the C ABI: the
+/// rollback point kept for a retry and the outputs allocate nothing either.
+#[test]
+fn fmu_steps_at_h_equal_dt_and_output_reads_allocate_nothing() {
+    use tubepump::fmi::{Causality, FmiModel, Logger, Phase, Value, VarType};
+    use tubepump::model::{table::VARIABLES, TubePump, Var};
+    let _turn = one_at_a_time();
+    for name in ["fast", "fast_loop"] {
+        let log = Logger::silent();
+        let mut m = TubePump::instantiate(None);
+        let set = [(Var::Scene as usize, Value::String(name.into())), (Var::Threads as usize, Value::Integer(1))];
+        m.set(&set, Phase::Setup, &log).unwrap();
+        m.exit_initialization(&log).unwrap();
+        let dt = m.effective_scene().unwrap().dt;
+        let outputs: Vec<usize> = (0..VARIABLES.len())
+            .filter(|&i| VARIABLES[i].causality == Causality::Output && VARIABLES[i].ty == VarType::Real)
+            .collect();
+        let mut sum = 0.0;
+        let mut read = |m: &mut TubePump| {
+            for &i in &outputs {
+                match m.get(i, &log).unwrap() {
+                    Value::Real(x) => sum += x,
+                    v => panic!("{}: {v:?}", VARIABLES[i].name),
+                }
+            }
+        };
+        m.do_step(m.time(), dt, &log).unwrap();
+        read(&mut m);
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..5 {
+            m.do_step(m.time(), dt, &log).unwrap();
+            read(&mut m);
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert!(sum.is_finite());
+        assert_eq!(after - before, 0, "{name}: {} allocations in 5 steps at H = dt with their outputs read", after - before);
+    }
+}
