@@ -88,11 +88,7 @@ fn main() {
         for round in 0..=rounds {
             for k in 0..3 {
                 let which = (round + k) % 3;
-                let run = match (only, which) {
-                    (None, _) => true,
-                    (Some("core"), 0) | (Some("fmu"), 1) | (Some("fmu_read"), 2) => true,
-                    _ => false,
-                };
+                let run = matches!((only, which), (None, _) | (Some("core"), 0) | (Some("fmu"), 1) | (Some("fmu_read"), 2));
                 if !run {
                     continue;
                 }
