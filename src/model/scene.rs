@@ -1,26 +1,59 @@
 //! The `scene` parameter: a scene string resolved as the CLI resolves it
 //! ([`SceneSource`]), with the FMU's resources folder searched first, and the
-//! FMU's messages.
+//! FMU's messages. A scene whose own inputs (its forcing and head) lie outside
+//! the XML's ranges of those inputs is refused: the instance would report an
+//! input outside its declared range and give FMU states that fmi2SetFMUstate
+//! refuses.
 
 use std::path::Path;
 
 use super::settings::describe;
-use crate::fmi::text::short;
+use super::table::Var;
+use crate::fmi::text::{num, short};
 use crate::scene::SceneSource;
 use crate::Scene;
 
 /// Finds a scene: a built-in name, inline JSON, a JSON file in the FMU's resources
-/// (with or without `.json`), or a path.
+/// (with or without `.json`), or a path; its inputs within the FMU's ranges.
 pub fn resolve_scene(name: &str, resources: Option<&Path>) -> Result<Scene, String> {
     let dirs: Vec<&Path> = resources.into_iter().collect();
-    match SceneSource::find(name, &dirs) {
+    let scene = match SceneSource::find(name, &dirs) {
         Some(source) => source.read(name).map_err(|e| match &source {
             SceneSource::Builtin => describe(&e),
             SceneSource::Json => format!("scene JSON given in `scene`: {}", describe(&e)),
             SceneSource::File(p) => format!("scene file {}: {}", p.display(), describe(&e)),
-        }),
-        None => Err(unknown_scene(name, resources)),
+        })?,
+        None => return Err(unknown_scene(name, resources)),
+    };
+    check_inputs_in_range(&scene)?;
+    Ok(scene)
+}
+
+/// The scene's own forcing and head within the XML's ranges of `frequency`,
+/// `amplitude`, `duty` and `pressure_head` (the scene allows more: 1000 Hz, its
+/// own tube's radius).
+fn check_inputs_in_range(scene: &Scene) -> Result<(), String> {
+    let f = scene.forcing();
+    for (var, key, x) in [
+        (Var::Frequency, "f", f.frequency),
+        (Var::Amplitude, "a", f.amplitude),
+        (Var::Duty, "d", f.duty),
+        (Var::PressureHead, "dp", scene.pressure_head()),
+    ] {
+        let info = var.info();
+        if info.check_number(x).is_err() {
+            return Err(format!(
+                "invalid value for `scene` (scene {}): its `{key}` = {} is outside the FMU's range of `{}`, {}: \
+                 the FMU reports the scene's `{key}` as `{}`, so a scene's inputs must lie within the inputs' ranges",
+                short(&scene.name),
+                num(x),
+                info.name,
+                info.range_text(),
+                info.name
+            ));
+        }
     }
+    Ok(())
 }
 
 /// What `scene` may be, with the JSON scenes the resources folder holds.

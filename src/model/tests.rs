@@ -644,3 +644,78 @@ fn step_mean_flows_are_the_volume_of_every_substep_over_the_step() {
     other.restore(&s, Phase::Running, &log).unwrap();
     assert_eq!(real(&mut other, Var::StepLoopFlow, &log), real(&mut coarse, Var::StepLoopFlow, &log));
 }
+
+/// An importer may set Reals before Strings: the head set before the scene that
+/// takes it is checked when initialization ends, and both orders give one run.
+#[test]
+fn inputs_set_before_the_scene_are_checked_when_initialization_ends() {
+    let log = Logger::silent();
+    let head = (Var::PressureHead as usize, Value::Real(10.0));
+    let scene = [(Var::Scene as usize, Value::String("fast_loop".into())), (Var::Threads as usize, Value::Integer(1))];
+    let mut runs = Vec::new();
+    for head_first in [true, false] {
+        let mut m = TubePump::instantiate(None);
+        if head_first {
+            m.set(&[head.clone()], Phase::Setup, &log).unwrap();
+            m.set(&scene, Phase::Setup, &log).unwrap();
+        } else {
+            m.set(&scene, Phase::Setup, &log).unwrap();
+            m.set(&[head.clone()], Phase::Setup, &log).unwrap();
+        }
+        m.exit_initialization(&log).unwrap();
+        m.do_step(0.0, 0.008, &log).unwrap();
+        assert_eq!(m.run.as_ref().unwrap().sim.pressure_head(), 10.0);
+        runs.push(m.save(&log).unwrap());
+    }
+    assert_eq!(runs[0], runs[1]);
+    // a head on a scene without a baffle: refused at the end of initialization,
+    // which a head of 0 then passes
+    let mut m = TubePump::instantiate(None);
+    m.set(&[head.clone()], Phase::Setup, &log).unwrap();
+    m.set(&[(Var::Scene as usize, Value::String("fast".into()))], Phase::Setup, &log).unwrap();
+    let e = m.exit_initialization(&log).unwrap_err();
+    assert!(e.message.contains("`pressure_head`") && e.message.contains("baffle"), "{}", e.message);
+    m.set(&[(Var::PressureHead as usize, Value::Real(0.0))], Phase::Setup, &log).unwrap();
+    m.exit_initialization(&log).unwrap();
+    // after initialization a set is checked at once, against the scene in use
+    let e = m.set(&[head], Phase::Running, &log).unwrap_err();
+    assert!(e.message.contains("`pressure_head`") && e.message.contains("baffle"), "{}", e.message);
+    assert_eq!(m.values().pressure_head, 0.0);
+}
+
+/// A scene whose own forcing lies outside the XML's ranges is refused when it is
+/// set (else `frequency` would read above its max, and the instance's own states
+/// would be refused); one inside them round-trips through a state.
+#[test]
+fn a_scene_whose_inputs_lie_outside_the_fmus_ranges_is_refused_when_set() {
+    let log = Logger::silent();
+    let scene_with = |f: f64, a: f64| {
+        let mut s = Scene::fast();
+        s.name = "edge".into();
+        s.threads = 1;
+        s.tube_mut().unwrap().radius = 1.0; // a tube that takes a = 0.9
+        s.put_forcing(Forcing::new(f, a, 0.5));
+        s.to_json()
+    };
+    for (f, a, says) in
+        [(60.0, 0.5, ["`f` = 60", "`frequency`, 0 to 50 Hz"]), (4.0, 0.9, ["`a` = 0.9", "`amplitude`, 0 to 0.8 cm"])]
+    {
+        let mut m = TubePump::instantiate(None);
+        let e = m.set(&[(Var::Scene as usize, Value::String(scene_with(f, a)))], Phase::Setup, &log).unwrap_err();
+        for word in says.iter().chain(&["`scene`", "edge"]) {
+            assert!(e.message.contains(word), "{word}: {}", e.message);
+        }
+        assert_eq!(m.values().scene, "paper", "not applied");
+    }
+    let mut m = TubePump::instantiate(None);
+    m.set(&[(Var::Scene as usize, Value::String(scene_with(50.0, 0.8)))], Phase::Setup, &log).unwrap();
+    m.exit_initialization(&log).unwrap();
+    m.do_step(0.0, 0.008, &log).unwrap();
+    assert_eq!(m.get(Var::Frequency as usize, &log).unwrap(), Value::Real(50.0));
+    let s = TubePump::snapshot_from_bytes(&TubePump::snapshot_to_bytes(&m.save(&log).unwrap())).unwrap();
+    let mut other = TubePump::instantiate(None);
+    other.restore(&s, Phase::Running, &log).unwrap();
+    other.do_step(0.008, 0.008, &log).unwrap();
+    m.do_step(0.008, 0.008, &log).unwrap();
+    assert_eq!(other.save(&log).unwrap(), m.save(&log).unwrap());
+}
