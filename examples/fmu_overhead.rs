@@ -1,4 +1,4 @@
-//! What the FMI layer adds over the core (issue 4, target 5): one fmi2DoStep of
+//! What the FMI layer adds over the core (the performance target of at most 1.02x): one fmi2DoStep of
 //! 10 substeps plus reading every Real output, against 10 `Simulation::step`
 //! calls plus reading the diagnostics, alternated in one process on `fast`
 //! (dt = 0.004, communication step 0.04), one thread. Prints the medians.

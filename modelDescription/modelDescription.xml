@@ -80,7 +80,7 @@
       <Real start="0.5" min="0" max="1"/>
     </ScalarVariable>
 
-    <!-- 10 .. 42: outputs, the diagnostics after the last step (METHOD.md section 7) -->
+    <!-- 10 .. 42: outputs, the diagnostics after the last step (docs/method.md 7) -->
     <ScalarVariable name="net_flow" valueReference="10" causality="output" variability="continuous" initial="calculated"
       description="Instantaneous lumen flux Q at the right end of the tube (the last station), positive = +z">
       <Real unit="cm3/s"/>
@@ -290,7 +290,7 @@
       <Real unit="cm"/>
     </ScalarVariable>
 
-    <!-- 4, 50 .. 61, 112: the sealed loop (METHOD.md section 9; docs/loop.md), appended so
+    <!-- 4, 50 .. 61, 112: the sealed loop (docs/method.md 9; docs/loop.md), appended so
          the ModelStructure indices of the variables above stay as they were -->
     <ScalarVariable name="pressure_head" valueReference="4" causality="input" variability="continuous"
       description="Pressure head dp the pump works against: p at the tube's +z end (the outlet) minus p at its -z end (the inlet), applied as a uniform body force -(dp/Lz) e_z. Positive dp opposes flow towards +z, whichever way the pump runs at its frequency (at 2.45 Hz it pumps towards -z, and a positive head helps it). Only a scene with a baffle (paper_loop, fast_loop) takes a nonzero head; an open scene answers fmi2Discard. Range +-2e4 dyne/cm2 = +-15 mmHg (1 mmHg = 1333.22 dyne/cm2): paper_loop runs from rest at 2e4 through the FMU's retries (at its dt alone it blows up from 5000, docs/loop.md), and it is 500 times the pump's shut-off head (38.5 dyne/cm2 at 4 Hz, docs/results.md); heads beyond some tens of dyne/cm2 squeeze the tube (at 1 s its volume is down 11% at 200, 3.9% at 0), so an arterial pressure must be scaled (docs/coupling.md). Not set before initialization: the scene's dp.">
@@ -345,7 +345,7 @@
       <Real unit="cm"/>
     </ScalarVariable>
     <ScalarVariable name="kappa_bf" valueReference="112" causality="parameter" variability="fixed" initial="exact"
-      description="Tether stiffness of the baffle's points to their initial positions (scenes with a baffle only; setting it on an open scene is an error at initialization). Not set: the scene's (4e5, the rigid wall to within 2%, METHOD.md 9). Its explicit tethers' stable dt falls like kappa_bf^-1/2.">
+      description="Tether stiffness of the baffle's points to their initial positions (scenes with a baffle only; setting it on an open scene is an error at initialization). Not set: the scene's (4e5, the rigid wall to within 2%, docs/method.md 9). Its explicit tethers' stable dt falls like kappa_bf^-1/2.">
       <Real unit="dyne/cm3" start="400000" min="1" max="1e8"/>
     </ScalarVariable>
     <ScalarVariable name="initial_state" valueReference="113" causality="parameter" variability="fixed" initial="exact"

@@ -1,4 +1,4 @@
-//! The diagnostics as CSV (METHOD.md section 7): one header line whose every
+//! The diagnostics as CSV (docs/method.md 7): one header line whose every
 //! column names its unit in brackets (`t [s]`, `flux_z12 [cm3/s]`), then one row
 //! per written step.
 //!
@@ -165,7 +165,7 @@ pub fn columns(d: &Diagnostics, dim: Dimension) -> Vec<Column> {
     c
 }
 
-/// The sealed loop's columns (METHOD.md 9), in the order of [`loop_values`].
+/// The sealed loop's columns (docs/method.md 9), in the order of [`loop_values`].
 const LOOP_COLUMNS: [(&str, &str); 17] = [
     ("dp", "dyne/cm2"),
     ("loop_flow", "cm3/s"),

@@ -1,4 +1,4 @@
-//! A step allocates nothing (issue 2, item 1): every plan and buffer is made when
+//! A step allocates nothing: every plan and buffer is made when
 //! the simulation is built. This test binary counts heap allocations.
 
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -1,4 +1,4 @@
-"""Issue 9: nothing a caller sends may end the host process, hang it, or be taken
+"""Hardening: nothing a caller sends may end the host process, hang it, or be taken
 silently. Limits on one call's work, FMU states checked on the way in, errors
 always reported, values set by the user win over the scene, short messages."""
 import ctypes

@@ -1,4 +1,4 @@
-"""Windkessel.fmu alone (issue 11, items 2 and 6): it validates, matches the
+"""Windkessel.fmu alone: it validates, matches the
 analytic RC step response, refuses bad values naming the variable, value and
 range (changing nothing), and rolls back with FMU states (also serialized)."""
 import math

@@ -358,7 +358,7 @@ pub fn bench(a: BenchArgs) -> Result<(), String> {
     let with_stages: Vec<&BenchResult> = results.iter().filter(|r| r.stage_ms.len() == tubepump::stages::STAGES.len()).collect();
     if !with_stages.is_empty() {
         println!(
-            "\nWhere a step goes: mean wall time per timed step of each stage (METHOD.md section 6; the fluid step in three)\n"
+            "\nWhere a step goes: mean wall time per timed step of each stage (docs/method.md 6; the fluid step in three)\n"
         );
         println!("{}", stage_header());
         for r in with_stages {
