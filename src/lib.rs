@@ -21,7 +21,7 @@ pub mod grid;
 pub mod model;
 pub mod parallel;
 pub mod pumping;
-pub mod report;
+
 pub mod scene;
 pub mod simulation;
 pub mod stages;

@@ -8,6 +8,8 @@ use tubepump::Scene;
 // A binary's root looks for modules beside itself; ours live in tubepump/.
 #[path = "tubepump/bench.rs"]
 mod bench;
+#[path = "tubepump/report.rs"]
+mod report;
 #[path = "tubepump/run.rs"]
 mod run;
 

@@ -656,11 +656,11 @@ fn inputs_set_before_the_scene_are_checked_when_initialization_ends() {
     for head_first in [true, false] {
         let mut m = TubePump::instantiate(None);
         if head_first {
-            m.set(&[head.clone()], Phase::Setup, &log).unwrap();
+            m.set(std::slice::from_ref(&head), Phase::Setup, &log).unwrap();
             m.set(&scene, Phase::Setup, &log).unwrap();
         } else {
             m.set(&scene, Phase::Setup, &log).unwrap();
-            m.set(&[head.clone()], Phase::Setup, &log).unwrap();
+            m.set(std::slice::from_ref(&head), Phase::Setup, &log).unwrap();
         }
         m.exit_initialization(&log).unwrap();
         m.do_step(0.0, 0.008, &log).unwrap();
@@ -671,7 +671,7 @@ fn inputs_set_before_the_scene_are_checked_when_initialization_ends() {
     // a head on a scene without a baffle: refused at the end of initialization,
     // which a head of 0 then passes
     let mut m = TubePump::instantiate(None);
-    m.set(&[head.clone()], Phase::Setup, &log).unwrap();
+    m.set(std::slice::from_ref(&head), Phase::Setup, &log).unwrap();
     m.set(&[(Var::Scene as usize, Value::String("fast".into()))], Phase::Setup, &log).unwrap();
     let e = m.exit_initialization(&log).unwrap_err();
     assert!(e.message.contains("`pressure_head`") && e.message.contains("baffle"), "{}", e.message);

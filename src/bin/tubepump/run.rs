@@ -1,13 +1,13 @@
 //! `tubepump run`: step a scene to its end time, with a progress bar on stderr,
 //! the diagnostics as CSV, the final state as JSON and a summary on stdout.
 
+use crate::report::{self, CsvReport, Dimension};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use tubepump::report::{self, CsvReport, Dimension};
 use tubepump::{Diagnostics, Scene, Simulation, State};
 
 #[derive(Args, Debug)]

@@ -11,9 +11,9 @@
 //! A row with a value that is not finite is refused, so a file never holds NaN:
 //! the CLI stops with an error instead (see `docs/cli.md`).
 
-use crate::Diagnostics;
 use std::fmt;
 use std::io::Write;
+use tubepump::Diagnostics;
 
 /// Whether the structure is a 3-D tube or the 2-D circle, which sets the unit
 /// of the enclosed `volume` (cm^3 or cm^2).
@@ -26,10 +26,10 @@ pub enum Dimension {
 }
 
 impl Dimension {
-    pub fn of(scene: &crate::Scene) -> Dimension {
+    pub fn of(scene: &tubepump::Scene) -> Dimension {
         match scene.structure() {
-            crate::scene::StructureKind::Tube => Dimension::Three,
-            crate::scene::StructureKind::Circle => Dimension::Two,
+            tubepump::scene::StructureKind::Tube => Dimension::Three,
+            tubepump::scene::StructureKind::Circle => Dimension::Two,
         }
     }
 }
@@ -186,7 +186,7 @@ const LOOP_COLUMNS: [(&str, &str); 17] = [
     ("plane_flux_deviation", "cm3/s"),
 ];
 
-fn loop_values(l: &crate::diagnostics::LoopDiagnostics) -> [f64; 17] {
+fn loop_values(l: &tubepump::diagnostics::LoopDiagnostics) -> [f64; 17] {
     [
         l.dp,
         l.flow,
@@ -284,11 +284,8 @@ impl<W: Write> CsvReport<W> {
         Ok(CsvReport { out, columns, rows: 0 })
     }
 
-    pub fn columns(&self) -> &[Column] {
-        &self.columns
-    }
-
     /// Rows written so far.
+    #[cfg(test)]
     pub fn rows(&self) -> u64 {
         self.rows
     }
@@ -314,6 +311,7 @@ impl<W: Write> CsvReport<W> {
         Ok(())
     }
 
+    #[cfg(test)]
     pub fn into_inner(self) -> W {
         self.out
     }
