@@ -33,6 +33,8 @@ mod scene;
 mod settings;
 mod snapshot;
 mod state_check;
+#[cfg(test)]
+mod state_tests;
 mod step;
 #[cfg(test)]
 mod tests;
