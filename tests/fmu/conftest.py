@@ -191,3 +191,13 @@ def custom_scene(slave, **changes):
 
 def finite(x):
     return isinstance(x, float) and math.isfinite(x)
+
+
+# A call's status and its last message: the check every bad-input test makes.
+def expect(s, status, call, *args, says=()):
+    got = s.status_of(call, *args)
+    assert got == status, (got, s.messages[-3:])
+    message = s.last_message()
+    for word in says:
+        assert word in message, (word, message)
+    return message

@@ -4,16 +4,7 @@ import math
 
 import pytest
 
-from conftest import DISCARD, ERROR, OK, finite
-
-
-def expect(s, status, call, *args, says=()):
-    got = s.status_of(call, *args)
-    assert got == status, (got, s.messages[-3:])
-    message = s.last_message()
-    for word in says:
-        assert word in message, (word, message)
-    return message
+from conftest import DISCARD, ERROR, OK, expect, finite
 
 
 # --- inputs: fmi2Discard, nothing applied ---

@@ -8,17 +8,8 @@ import random
 
 import pytest
 
-from conftest import DISCARD, ERROR, OK, custom_scene, finite
+from conftest import DISCARD, ERROR, OK, custom_scene, expect, finite
 from fmustate import MODES, SerializedState
-
-
-def expect(s, status, call, *args, says=()):
-    got = s.status_of(call, *args)
-    assert got == status, (got, s.messages[-3:])
-    message = s.last_message()
-    for word in says:
-        assert word in message, (word, message)
-    return message
 
 
 # --- item 2: no call runs for hours ---

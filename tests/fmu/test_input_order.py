@@ -2,16 +2,7 @@
 state it gives: inputs that depend on the scene are checked when initialization
 ends, and a scene whose own forcing lies outside the inputs' ranges is refused
 when it is set."""
-from conftest import DISCARD, ERROR, OK, custom_scene, finite
-
-
-def expect(s, status, call, *args, says=()):
-    got = s.status_of(call, *args)
-    assert got == status, (got, s.messages[-3:])
-    message = s.last_message()
-    for word in says:
-        assert word in message, (word, message)
-    return message
+from conftest import DISCARD, ERROR, OK, custom_scene, expect, finite
 
 
 def _loop_with_head(slave, name, head_first):
