@@ -3,6 +3,7 @@ built by scripts/build_fmu.sh (here if it is missing)."""
 import math
 import pathlib
 import subprocess
+import sys
 from ctypes import byref
 
 import pytest
@@ -201,3 +202,15 @@ def expect(s, status, call, *args, says=()):
     for word in says:
         assert word in message, (word, message)
     return message
+
+
+@pytest.fixture(scope="module")
+def coupled_fmus(fmu_path):
+    """Both FMUs of the coupled examples (scripts/examples/cosim.py) are built; their
+    unpacked copies are removed after the module."""
+    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
+    import cosim
+
+    assert cosim.WK_FMU.exists(), "scripts/build_fmu.sh builds build/Windkessel.fmu with build/TubePump.fmu"
+    yield
+    cosim.cleanup()

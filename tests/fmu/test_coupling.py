@@ -19,11 +19,7 @@ import coupled_libcosim  # noqa: E402
 from conftest import DISCARD, ERROR  # noqa: E402
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built(fmu_path):
-    assert cosim.WK_FMU.exists(), "scripts/build_fmu.sh builds build/Windkessel.fmu with build/TubePump.fmu"
-    yield
-    cosim.cleanup()
+pytestmark = pytest.mark.usefixtures("coupled_fmus")
 
 
 @pytest.mark.parametrize("fmu", ["TubePump.fmu", "Windkessel.fmu"])

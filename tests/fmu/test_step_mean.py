@@ -13,11 +13,7 @@ sys.path.insert(0, str(ROOT / "scripts" / "examples"))
 import cosim  # noqa: E402
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built(fmu_path):
-    assert cosim.WK_FMU.exists(), "scripts/build_fmu.sh builds build/Windkessel.fmu with build/TubePump.fmu"
-    yield
-    cosim.cleanup()
+pytestmark = pytest.mark.usefixtures("coupled_fmus")
 
 
 def test_step_means_are_the_integrals_difference_over_the_step_and_not_the_sample():
