@@ -6,7 +6,7 @@ RUN is a folder of docs/results/long/ written by scripts/results/long_run.py
 (default: every loop run there). For each it writes, beside the record,
 settling.md (10-s window means of the loop flow and of everything that could carry
 the slow change, and the settle test) and settling.png (their time courses).
-Everything comes from run.csv.gz, cycles.csv and geometry.csv, so it
+Everything comes from run.csv.gz (the cycles recomputed from its rows) and geometry.csv, so it
 regenerates from the committed data alone.
 """
 from __future__ import annotations
