@@ -7,7 +7,7 @@
 # never run the same record. Each step resumes where it stopped, so rerunning
 # the queues loses nothing:
 #   nohup bash scripts/results/loop_queue.sh &
-#   nohup sh -c 'bash scripts/results/table3_50s.sh && bash scripts/results/warm_sweep.sh map_ad' &
+#   nohup sh -c 'bash scripts/results/table3_50s.sh && bash scripts/results/warm_sweep.sh stiff && bash scripts/results/warm_sweep.sh map_ad' &
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/results/warm_sweep.sh curves

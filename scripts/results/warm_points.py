@@ -3,7 +3,8 @@
     python3 scripts/results/warm_points.py --set-name curve_f4 \
         --points f=4,dp=-20 f=4,dp=0 f=4,dp=10 ... \
         [--base resources/states/paper_loop_t20.json.gz] [--scene paper_loop] \
-        [--run 6] [--window 3] [--every 5] [--bin build/long/tubepump]
+        [--run 6] [--window 3] [--every 5] [--bin build/long/tubepump] \
+        [--scene-set kappa_bf=2e5 --scene-set dt=0.0005]
 
 The sealed loop does not settle within a few minutes of simulated time
 (docs/results/long/mechanism.md), so a loop point is defined by its history:
@@ -18,6 +19,10 @@ skipped), so a stopped sweep resumes where it stopped. The row has the window's
 mean loop flow from the cycle means, their spread and trend over the window, the
 phase-averaged waveform's max/min/reverse fraction and its first harmonics (for
 the 0-D pump map, docs/pumpmap.md), and the wall time with the load.
+`--scene-set` changes a scene key for every point of the set (the baffle's
+stiffness kappa_bf for the rigid-wall check, with the dt it needs): the saved
+state carries no scene, so the run from the base state takes the new value at
+once, and the set's rows record it.
 """
 from __future__ import annotations
 
@@ -52,6 +57,8 @@ def parse():
     ap.add_argument("--bin", default=str(ROOT / "build" / "long" / "tubepump"))
     ap.add_argument("--rebuild", action="store_true",
                     help="only rewrite points.csv from the records of the points that have finished")
+    ap.add_argument("--scene-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scene key for every point of the set (repeatable)")
     ap.add_argument("--out", help="the set's folder instead of docs/results/long/warm/SET (a scratch sweep, a user's scene)")
     return ap.parse_args()
 
@@ -158,12 +165,16 @@ def main():
                "--set", f"f={p['f']!r}", "--set", f"a={p['a']!r}", "--set", f"d={p['d']!r}", "--set", f"dp={p['dp']!r}",
                "--chunk", repr(a.chunk), "--t-end", repr(t_end), "--every", str(a.every), "--bin", a.bin,
                "--init-state", str(init), "--keep-states", "1e9"]
+        for kv in a.scene_set:
+            run += ["--set", kv]
         if not a.rebuild:
             subprocess.run(run, check=True)
         status = json.load(open(out / "status.json"))
         wall = sum(c["wall_s"] for c in status["chunks"])
         load = max(c["load"] for c in status["chunks"])
         row = dict(name=name, f=p["f"], a=p["a"], d=p["d"], dp=p["dp"], t_base=t0, t_end=t_end)
+        if a.scene_set:
+            row["scene_sets"] = " ".join(a.scene_set)
         row.update(window_stats(out, t_end, a.window))
         row.update(wall_s=round(wall, 1), max_load=round(load, 2))
         new = not table.exists()

@@ -3,7 +3,7 @@
 # curves at 4, 2.45 and 1.2 Hz (six heads each), the 0-D pump map's frequency and
 # amplitude x duty points at heads 0 and 20 (docs/pumpmap.md) and points on no
 # grid line of the map for its error. Rerunning it resumes where it stopped.
-#   nice -n 19 bash scripts/results/warm_sweep.sh [curves|map|map_freq|map_ad|offgrid|all] [BIN]
+#   nice -n 19 bash scripts/results/warm_sweep.sh [curves|stiff|map|map_freq|map_ad|offgrid|all] [BIN]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PART=${1:-all}
@@ -13,6 +13,13 @@ curves() {
 $W --set-name curve_f4 --points f=4,dp=-20 f=4,dp=0 f=4,dp=10 f=4,dp=20 f=4,dp=40 f=4,dp=60
 $W --set-name curve_f2.45 --points f=2.45,dp=-20 f=2.45,dp=0 f=2.45,dp=10 f=2.45,dp=20 f=2.45,dp=40 f=2.45,dp=60
 $W --set-name curve_f1.2 --points f=1.2,dp=-40 f=1.2,dp=-20 f=1.2,dp=0 f=1.2,dp=10 f=1.2,dp=20 f=1.2,dp=40
+}
+# the rigid-wall check at 1.2 Hz (docs/results.md 10c): the curve's heads again
+# with the baffle's stiffness halved, and dp = 0 doubled with dt halved (the
+# tethers' stable dt falls like kappa_bf^-1/2), for Q = Q_inf - c / kappa_bf
+stiff() {
+$W --set-name curve_f1.2_kbf2e5 --scene-set kappa_bf=200000 --points f=1.2,dp=-40 f=1.2,dp=-20 f=1.2,dp=0 f=1.2,dp=10 f=1.2,dp=20 f=1.2,dp=40
+$W --set-name curve_f1.2_kbf8e5 --scene-set kappa_bf=800000 --scene-set dt=0.0005 --points f=1.2,dp=0 f=1.2,dp=20
 }
 map_freq() {
 pts=()
@@ -35,7 +42,7 @@ $W --set-name offgrid --points f=3.6,dp=10 f=5.7,dp=10 f=1.4,dp=10 f=4,a=0.56,d=
 case $PART in
     curves) curves ;;
     map) map_freq; map_ad; offgrid ;;
-    map_freq|map_ad|offgrid) $PART ;;
-    all) curves; map_freq; map_ad; offgrid ;;
-    *) echo "part: curves, map, map_freq, map_ad, offgrid or all (got $PART)" >&2; exit 2 ;;
+    stiff|map_freq|map_ad|offgrid) $PART ;;
+    all) curves; stiff; map_freq; map_ad; offgrid ;;
+    *) echo "part: curves, stiff, map, map_freq, map_ad, offgrid or all (got $PART)" >&2; exit 2 ;;
 esac
