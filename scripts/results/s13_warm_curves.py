@@ -4,7 +4,8 @@ Q0 and R_p fitted per frequency (scripts/results/s12_curve_fit.fit).
 
     .venv/bin/python scripts/results/s13_warm_curves.py
 
-Writes docs/results/pump_curve/warm_curve.{csv,md,png} and warm_fit.md. A point
+Writes docs/results/pump_curve/warm_curve.{csv,md,png}, warm_fit.{md,json} and
+warm_rigid.md (the 1.2 Hz curve's rigid-wall extrapolation in 1/kappa_bf). A point
 is the mean of the cycle means over the last 3 s of 6 s run from the shipped
 `paper_loop` state after 20 s at 4 Hz, dp = 0 (the point's forcing and head set
 at t = 20 s); "5-s curve" is the same forcing and head from rest, window the
@@ -94,8 +95,53 @@ def main():
     (OUT / "warm_fit.json").write_text(json.dumps(
         [dict(f=f, heads="all" if span is None else f"|dp| <= {span:g}",
               **{k: float(v) for k, v in x.items()}) for (f, span), x in fits.items()], indent=1) + "\n")
+    rl = rigid(rows)
     plot(rows, short, fits)
-    print("\n".join(lines + [""] + fl))
+    print("\n".join(lines + [""] + fl + [""] + rl))
+
+
+def rigid(rows, f=1.2):
+    """The baffle's compliance at 1.2 Hz: the same points at kappa_bf/2 (and two at
+    2 kappa_bf, dt halved), extrapolated in 1/kappa_bf to the rigid wall.
+
+    With Q = Q_inf - c/kappa_bf, two stiffnesses k and 2k give Q_inf = 2 Q(2k) - Q(k).
+    Where the 2 kappa_bf point exists, the pair (4e5, 8e5) gives a second Q_inf; the
+    two differ by the law's own error, which is quoted as the extrapolation's error
+    (at heads without the stiffest point: the largest such difference)."""
+    def load(name):
+        path = WARM / name / "points.csv"
+        return {float(r["dp"]): r for r in csv.DictReader(open(path))} if path.exists() else {}
+    soft, stiff = load(f"curve_f{f:g}_kbf2e5"), load(f"curve_f{f:g}_kbf8e5")
+    base = {x["dp"]: x for x in rows if x["f"] == f}
+    out = ["Rigid-wall extrapolation at 1.2 Hz: the stated-time points at kappa_bf = 2e5, 4e5 (the curve) and "
+           "8e5 (dt 0.0005 s), Q_inf = 2 Q(4e5) - Q(2e5) from Q = Q_inf - c/kappa_bf; its error is the "
+           "difference from the (4e5, 8e5) pair's Q_inf where that point exists, else the largest such difference. "
+           "Regenerate: `.venv/bin/python scripts/results/s13_warm_curves.py`.", "",
+           "| dp [dyne/cm2] | Q at 2e5 | Q at 4e5 | Q at 8e5 | rigid-wall Q_inf [cm3/s] | its error | 4e5 below the rigid wall |",
+           "|---|---|---|---|---|---|---|"]
+    table = []
+    for dp in sorted(base):
+        if dp not in soft:
+            continue
+        q2, q4 = float(soft[dp]["mean_loop_flow"]), base[dp]["Q"]
+        qi = 2 * q4 - q2
+        q8 = float(stiff[dp]["mean_loop_flow"]) if dp in stiff else None
+        table.append(dict(dp=dp, q2=q2, q4=q4, q8=q8, qi=qi, err=abs((2 * q8 - q4) - qi) if q8 is not None else None))
+    known = [x["err"] for x in table if x["err"] is not None]
+    worst = max(known) if known else None
+    for x in table:
+        e = x["err"] if x["err"] is not None else worst
+        q8 = f"{x['q8']:.3f}" if x["q8"] is not None else "-"
+        es = "n/a" if e is None else (f"{e:.3f}" if x["err"] is not None else f"{e:.3f} (largest)")
+        share = (x["qi"] - x["q4"]) / abs(x["qi"]) if x["qi"] else float("nan")
+        out.append(f"| {x['dp']:g} | {x['q2']:.3f} | {x['q4']:.3f} | {q8} | {x['qi']:.3f} | {es} | {100 * share:.1f}% |")
+    if len(table) >= 3:
+        k = fit(np.array([x["dp"] for x in table]), np.array([x["qi"] for x in table]))
+        out += ["", f"Fit of the rigid-wall points: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, "
+                    f"R_p = {k['rp']:.1f} +- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} "
+                    f"({k['n']} heads)."]
+    (OUT / "warm_rigid.md").write_text("\n".join(out) + "\n")
+    return out
 
 
 def plot(rows, short, fits):
