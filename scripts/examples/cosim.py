@@ -1,7 +1,8 @@
 """A small fixed-step co-simulation master over fmpy for TubePump.fmu and
 Windkessel.fmu: the explicit (Jacobi) exchange and an iterated coupling that
 redoes each step with fmi2GetFMUstate/fmi2SetFMUstate until the exchanged head
-converges (secant on the head). Used by coupled_fmpy.py, the stability study
+converges (Newton on the head with the pump's fmi2GetDirectionalDerivative when
+its FMU provides one, as TubePumpMap.fmu does; a secant otherwise). Used by coupled_fmpy.py, the stability study
 (coupling_stability.py), the graft study (graft_study.py) and tests/fmu/.
 
 The system (parameter values, connections) is coupled_system.py's, the one
@@ -94,6 +95,7 @@ class Unit:
         unzipdir, md = Unit._extracted[path]
         self.name = name
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.provides_derivative = bool(md.coSimulation.providesDirectionalDerivative)
         self.ty = {v.name: v.type for v in md.modelVariables}
         self.messages = _MESSAGES[name] = []
         self.callbacks = fmi2CallbackFunctions()
@@ -139,6 +141,11 @@ class Unit:
         self.t stays where the FMU stands (its fmi2LastSuccessfulTime)."""
         self._call(f"fmi2DoStep(t = {self.t:.6g} s, h = {h:g} s)", self.fmu.doStep, currentCommunicationPoint=self.t, communicationStepSize=h)
         self.t += h
+
+    def derivative(self, of, wrt):
+        """fmi2GetDirectionalDerivative: d `of` / d `wrt` at the end of the last step
+        (for TubePumpMap.fmu, with respect to the input held over that step)."""
+        return self._call(f"fmi2GetDirectionalDerivative(d {of} / d {wrt})", self.fmu.getDirectionalDerivative, [self.vr[of]], [self.vr[wrt]], [1.0])[0]
 
     def save(self):
         return self.fmu.getFMUstate(), self.t
@@ -251,13 +258,26 @@ def from_ssp(path):
     return units["pump"], units["windkessel"], connections
 
 
-def iterated(p, w, H, t_end, tol=1e-3, max_iter=20):
+def iterated(p, w, H, t_end, tol=1e-3, max_iter=20, derivative=None):
     """Each step redone from its start (fmi2GetFMUstate/fmi2SetFMUstate on both
     FMUs) until the head the pump held over the step equals the head the
-    Windkessel ends it with, to `tol` dyne/cm2: secant on r(g) = dp_end(g) - g,
-    started from the explicit guess g0 = dp(t_n) and g1 = dp_end(g0). Returns the
-    arrays and the pump steps taken per communication step (1 = explicit cost)."""
+    Windkessel ends it with, to `tol` dyne/cm2, on r(g) = dp_end(g) - g, g the
+    head handed to the pump, started from the explicit guess g0 = dp(t_n).
+
+    With `derivative` (the default when the pump's FMU declares
+    providesDirectionalDerivative, as TubePumpMap.fmu does): Newton,
+    r'(g) = (d dp_end / d Q)(d Q / d g) - 1, d Q / d g the pump's
+    fmi2GetDirectionalDerivative of the exchanged flow with respect to the head
+    it held over the trial just taken, d dp_end / d Q the Windkessel's (its own
+    directional derivative if it provides one; else a difference of two of its
+    steps, which costs no pump step). A pump that is linear in the head over a
+    step (TubePumpMap) is then solved by the second trial. Without: a secant,
+    g1 = dp_end(g0), then the secant's slope. Returns the arrays and the pump
+    steps taken per communication step (`trials`; 1 = explicit cost)."""
     n = int(round(t_end / H))
+    newton = p.provides_derivative if derivative is None else bool(derivative)
+    if newton and not p.provides_derivative:
+        raise ValueError(f"{p.name}: its FMU does not provide fmi2GetDirectionalDerivative (providesDirectionalDerivative is false)")
     ts, qs, dps, iters = [0.0], [p.get(FLOW[1])], [w.get(HEAD[1])], []
     for k in range(n):
         sp, sw = p.save(), w.save()
@@ -273,18 +293,44 @@ def iterated(p, w, H, t_end, tol=1e-3, max_iter=20):
             w.step(H)
             return q, w.get(HEAD[1])
 
-        g0 = dps[-1]
-        q, d0 = trial(g0)
-        r0, used = d0 - g0, 1
-        g1 = d0
-        while True:
-            q, d1 = trial(g1)
-            used += 1
-            r1 = d1 - g1
-            if abs(r1) <= tol or used >= max_iter:
-                break
-            slope = (r1 - r0) / (g1 - g0) if g1 != g0 else -1.0
-            g0, r0, g1 = g1, r1, g1 - r1 / slope
+        def bed_slope(q):
+            """d dp_end / d Q of the Windkessel's step from its start at flow q."""
+            if w.provides_derivative:
+                return w.derivative(HEAD[1], FLOW[3])
+            e = 1e-6 * max(1.0, abs(q))
+            w.restore(sw)
+            w.set(**{FLOW[3]: q + e})
+            w.step(H)
+            up = w.get(HEAD[1])
+            w.restore(sw)
+            w.set(**{FLOW[3]: q - e})
+            w.step(H)
+            return (up - w.get(HEAD[1])) / (2 * e)
+
+        if newton:
+            g1 = dps[-1]
+            used = 0
+            while True:
+                q, d1 = trial(g1)
+                used += 1
+                r1 = d1 - g1
+                if abs(r1) <= tol or used >= max_iter:
+                    break
+                slope = bed_slope(q) * p.derivative(FLOW[1], HEAD[3]) - 1.0
+                g1 = g1 - r1 / slope
+        else:
+            g0 = dps[-1]
+            q, d0 = trial(g0)
+            r0, used = d0 - g0, 1
+            g1 = d0
+            while True:
+                q, d1 = trial(g1)
+                used += 1
+                r1 = d1 - g1
+                if abs(r1) <= tol or used >= max_iter:
+                    break
+                slope = (r1 - r0) / (g1 - g0) if g1 != g0 else -1.0
+                g0, r0, g1 = g1, r1, g1 - r1 / slope
         if abs(r1) > tol:
             raise Diverged(p.t, f"no convergence in {max_iter} trials (residual {r1:.3g})")
         p.drop(sp)

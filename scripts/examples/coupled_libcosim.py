@@ -7,6 +7,7 @@ fixedStep algorithm steps every FMU from t_n to t_n + H with the inputs it had
 at t_n (a Jacobi exchange), like scripts/examples/cosim.py's `explicit`.
 
     .venv/bin/python scripts/examples/coupled_libcosim.py [--t-end 3] [--H 0.01] [--R 10] [--C 0.05] [--ssp]
+    .venv/bin/python scripts/examples/coupled_libcosim.py --pump-fmu build/TubePumpMap.fmu [--pump map=my_map.json] ...   # the 0-D pump in its place
 
 writes the system structure (or with --ssp the package) into a temporary folder
 and prints the cycle means over the last 2 s. (The committed
@@ -46,16 +47,19 @@ def _execution(kind, path, log_level="WARNING"):
     return CosimExecution.from_osp_config_file(osp_path=str(path))
 
 
-def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=None, ssp=False, log_level="WARNING"):
+def run(H=0.01, C=0.05, R=10.0, t_end=3.0, directory=None, ssp=False, log_level="WARNING", pump_fmu=None, pump=None, windkessel=None):
     """Writes the system (coupled_system.py, with this H, C, R) as an
     OspSystemStructure.xml, or with `ssp` as an SSP package, into `directory`
-    (a temporary one if None) and runs it: see `run_execution`."""
-    overrides = {"windkessel": {"C": C, "R": R}}
+    (a temporary one if None) and runs it: see `run_execution`. `pump_fmu`: the
+    pump's FMU file (build/TubePump.fmu if None; build/TubePumpMap.fmu, the 0-D
+    pump, swaps in unchanged); `pump`, `windkessel`: more start values ({name: value})."""
+    overrides = {"windkessel": {"C": C, "R": R, **(windkessel or {})}, "pump": dict(pump or {})}
     with tempfile.TemporaryDirectory() as scratch:
         d = pathlib.Path(directory or scratch)
         if ssp:
-            return run_ssp(coupled_system.write_ssp(d / f"{coupled_system.NAME}.ssp", step=H, overrides=overrides), H, t_end, log_level)
-        path = coupled_system.write_osp(d, step=H, overrides=overrides)
+            path = coupled_system.write_ssp(d / f"{coupled_system.NAME}.ssp", step=H, overrides=overrides, pump_fmu=pump_fmu)
+            return run_ssp(path, H, t_end, log_level)
+        path = coupled_system.write_osp(d, step=H, overrides=overrides, pump_fmu=pump_fmu)
         return run_execution(_execution("osp", path.parent, log_level), H, t_end)
 
 
@@ -102,14 +106,18 @@ def main():
     ap.add_argument("--R", type=float, default=10.0)
     ap.add_argument("--ssp", action="store_true", help="run from the SSP package instead of the OSP file")
     ap.add_argument("--log-level", default="WARNING", choices=["TRACE", "DEBUG", "INFO", "WARNING", "ERROR"], help="libcosim's log (to stderr)")
+    ap.add_argument("--pump-fmu", help="the pump's FMU (default build/TubePump.fmu; build/TubePumpMap.fmu is the 0-D pump, docs/pumpmap.md)")
+    ap.add_argument("--pump", action="append", default=[], metavar="NAME=VALUE", help="a start value of the pump (repeatable)")
     a = ap.parse_args()
     from cosim import cycle_means
 
     try:
-        t, q, dp = run(a.H, a.C, a.R, a.t_end, ssp=a.ssp, log_level=a.log_level)
+        t, q, dp = run(a.H, a.C, a.R, a.t_end, ssp=a.ssp, log_level=a.log_level, pump_fmu=a.pump_fmu, pump=dict(kv.split("=", 1) for kv in a.pump))
     except Stopped as e:
         sys.exit(f"libcosim stopped: {e}")
-    f = 4.0
+    except ValueError as e:
+        sys.exit(f"coupled_libcosim.py: {e}")
+    f = float(dict(kv.split("=", 1) for kv in a.pump).get("frequency", 4.0))
     qm, pm = cycle_means(t, q, f, a.t_end - 2.0), cycle_means(t, dp, f, a.t_end - 2.0)
     print(f"libcosim: cycle means over {a.t_end - 2:g}-{a.t_end:g} s: Q = {qm.mean():.4f} +- {qm.std():.4f} cm3/s, dp = {pm.mean():.4f} +- {pm.std():.4f} dyne/cm2, dp/(R Q) = {pm.mean() / (a.R * qm.mean()):.4f}")
 

@@ -19,6 +19,12 @@ system's python3.
 
     python3 scripts/examples/coupled_system.py ssp build/TubePump_Windkessel.ssp   # from build/TubePump.fmu, build/Windkessel.fmu
     python3 scripts/examples/coupled_system.py osp scripts/examples/osp            # rewrites the committed OspSystemStructure.xml
+    python3 scripts/examples/coupled_system.py osp DIR --pump-fmu build/TubePumpMap.fmu   # the 0-D pump in TubePump's place
+
+Every function takes `pump_fmu`, the pump's FMU file (TubePump.fmu in build/
+when None): another pump with TubePump's interface, such as TubePumpMap.fmu
+(docs/pumpmap.md), swaps in with no other change. Its variables are read from
+the modelDescription.xml inside that FMU.
 """
 import argparse
 import pathlib
@@ -36,6 +42,7 @@ STEP = 0.01
 STOP = 3.0
 
 # name -> the FMU file (in build/) and its modelDescription.xml in the repository
+# (components(pump_fmu) puts another pump FMU in the pump's place)
 COMPONENTS = {
     "pump": {"fmu": "TubePump.fmu", "model_description": ROOT / "modelDescription" / "modelDescription.xml"},
     "windkessel": {"fmu": "Windkessel.fmu", "model_description": ROOT / "crates" / "windkessel" / "modelDescription" / "modelDescription.xml"},
@@ -43,6 +50,9 @@ COMPONENTS = {
 
 # The values set before initialization. threads = 1: the masters step the two
 # FMUs one after the other, and runs are compared to rounding across masters.
+# A default the pump FMU does not declare (TubePump's scene and threads, on
+# TubePumpMap.fmu) is TubePump's own and is not set on another pump; an override
+# that names a variable the FMU lacks is refused (`parameters`).
 PARAMETERS = {
     "pump": {"scene": "fast_loop", "threads": 1},
     "windkessel": {"C": 0.05, "R": 10.0},
@@ -68,52 +78,73 @@ SSD_NS = {
 }
 FMI_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
 
-_VARIABLES = {}
-_UNITS = {}
+# parsed modelDescription.xml, by where it was read from (never changed once read)
+_PARSED = {}
 
 
-def _read(component):
-    if component not in _VARIABLES:
-        root = ET.parse(COMPONENTS[component]["model_description"]).getroot()
+def components(pump_fmu=None):
+    """COMPONENTS with `pump_fmu` (a path to an FMU file) in the pump's place:
+    {component: {"fmu": file name, "path": the FMU file, "model_description":
+    the XML file, or the FMU to read it from}}."""
+    out = {c: {**d, "path": ROOT / "build" / d["fmu"]} for c, d in COMPONENTS.items()}
+    if pump_fmu is not None:
+        p = pathlib.Path(pump_fmu).resolve()
+        if not p.is_file():
+            raise ValueError(f"pump FMU {p}: no such file")
+        out["pump"] = {"fmu": p.name, "path": p, "model_description": p}
+    return out
+
+
+def _read(component, pump_fmu=None):
+    source = pathlib.Path(components(pump_fmu)[component]["model_description"])
+    if str(source) not in _PARSED:
+        if source.suffix == ".fmu":
+            with zipfile.ZipFile(source) as z:
+                root = ET.fromstring(z.read("modelDescription.xml"))
+        else:
+            root = ET.parse(source).getroot()
         variables = {}
         for v in root.iter("ScalarVariable"):
             ty = next(c for c in v if c.tag in FMI_TYPES)
             variables[v.get("name")] = {"type": ty.tag, "causality": v.get("causality", "local"), "unit": ty.get("unit")}
-        _VARIABLES[component] = variables
-        _UNITS[component] = {u.get("name"): dict(u.find("BaseUnit").attrib) for u in root.iter("Unit")}
-    return _VARIABLES[component], _UNITS[component]
+        units = {u.get("name"): dict(u.find("BaseUnit").attrib) for u in root.iter("Unit")}
+        _PARSED[str(source)] = (variables, units)
+    return _PARSED[str(source)]
 
 
-def variable(component, name):
+def variable(component, name, pump_fmu=None):
     """The FMU's declaration of `name`: type, causality and unit (None without one)."""
-    variables, _ = _read(component)
+    variables, _ = _read(component, pump_fmu)
     if name not in variables:
-        raise ValueError(f"{COMPONENTS[component]['fmu']} has no variable `{name}` (component `{component}`)")
+        raise ValueError(f"{components(pump_fmu)[component]['fmu']} has no variable `{name}` (component `{component}`)")
     return variables[name]
 
 
-def base_unit(component, unit):
+def base_unit(component, unit, pump_fmu=None):
     """The unit's BaseUnit attributes (SI exponents and factor) from the FMU's UnitDefinitions."""
-    return _read(component)[1][unit]
+    return _read(component, pump_fmu)[1][unit]
 
 
-def parameters(overrides=None):
+def parameters(overrides=None, pump_fmu=None):
     """PARAMETERS with `overrides` ({component: {name: value}}) on top, each
-    checked against the FMU: a parameter or an input."""
-    out = {c: dict(values) for c, values in PARAMETERS.items()}
+    checked against the FMU: a parameter or an input. A default of PARAMETERS
+    that the component's FMU does not declare is left out (TubePump's `scene`
+    and `threads` on another pump); an override it does not declare is refused."""
+    declared = {c: _read(c, pump_fmu)[0] for c in PARAMETERS}
+    out = {c: {k: v for k, v in values.items() if k in declared[c]} for c, values in PARAMETERS.items()}
     for c, values in (overrides or {}).items():
         out[c].update(values)
     for c, values in out.items():
         for name in values:
-            causality = variable(c, name)["causality"]
+            causality = variable(c, name, pump_fmu)["causality"]
             if causality not in ("parameter", "input"):
                 raise ValueError(f"`{c}.{name}` is a {causality}: only parameters and inputs take values")
     return out
 
 
-def check_connections():
+def check_connections(pump_fmu=None):
     for a, out, b, inp in CONNECTIONS:
-        va, vb = variable(a, out), variable(b, inp)
+        va, vb = variable(a, out, pump_fmu), variable(b, inp, pump_fmu)
         if va["causality"] != "output" or vb["causality"] != "input":
             raise ValueError(f"connection {a}.{out} -> {b}.{inp} goes from causality `{va['causality']}` to `{vb['causality']}`: it must go from an output to an input")
         if (va["type"], va["unit"]) != (vb["type"], vb["unit"]):
@@ -121,9 +152,9 @@ def check_connections():
     return CONNECTIONS
 
 
-def into(component):
+def into(component, pump_fmu=None):
     """The one connection that ends at `component`: (from, output, to, input)."""
-    (c,) = [c for c in check_connections() if c[2] == component]
+    (c,) = [c for c in check_connections(pump_fmu) if c[2] == component]
     return c
 
 
@@ -139,10 +170,10 @@ def _text(value, ty):
 
 # --- libcosim's OspSystemStructure.xml ---
 
-def osp_structure(sources, step=STEP, overrides=None):
+def osp_structure(sources, step=STEP, overrides=None, pump_fmu=None):
     """The OspSystemStructure.xml text; `sources`: {component: the FMU's path as
     the file should name it}."""
-    check_connections()
+    check_connections(pump_fmu)
     lines = [
         '<?xml version="1.0" encoding="utf-8"?>',
         "<!-- TubePump and Windkessel for libcosim, written by scripts/examples/coupled_system.py from its description of the system: edit that, not this. -->",
@@ -152,11 +183,11 @@ def osp_structure(sources, step=STEP, overrides=None):
         "  <Algorithm>fixedStep</Algorithm>",
         "  <Simulators>",
     ]
-    for c, values in parameters(overrides).items():
+    for c, values in parameters(overrides, pump_fmu).items():
         lines.append(f"    <Simulator name={quoteattr(c)} source={quoteattr(str(sources[c]))}>")
         lines.append("      <InitialValues>")
         for name, value in values.items():
-            ty = variable(c, name)["type"]
+            ty = variable(c, name, pump_fmu)["type"]
             lines.append(f"        <InitialValue variable={quoteattr(name)}><{ty} value={quoteattr(_text(value, ty))}/></InitialValue>")
         lines += ["      </InitialValues>", "    </Simulator>"]
     lines += ["  </Simulators>", "  <Connections>"]
@@ -171,22 +202,24 @@ def osp_structure(sources, step=STEP, overrides=None):
     return "\n".join(lines)
 
 
-def osp_sources(directory):
-    """build/*.fmu as an OSP file in `directory` names them: relative inside the
-    repository (the committed copy), absolute elsewhere."""
+def osp_sources(directory, pump_fmu=None):
+    """The FMUs (build/*.fmu, `pump_fmu` for the pump when given) as an OSP file
+    in `directory` names them: relative inside the repository (the committed
+    copy), absolute elsewhere."""
+    paths = {c: d["path"] for c, d in components(pump_fmu).items()}
     try:
         up = pathlib.Path(*[".."] * len(pathlib.Path(directory).resolve().relative_to(ROOT).parts))
-        return {c: up / "build" / d["fmu"] for c, d in COMPONENTS.items()}
+        return {c: up / p.relative_to(ROOT) for c, p in paths.items()}
     except ValueError:
-        return {c: ROOT / "build" / d["fmu"] for c, d in COMPONENTS.items()}
+        return paths
 
 
-def write_osp(directory, step=STEP, overrides=None):
-    """Writes directory/OspSystemStructure.xml, naming build/*.fmu."""
+def write_osp(directory, step=STEP, overrides=None, pump_fmu=None):
+    """Writes directory/OspSystemStructure.xml, naming build/*.fmu (`pump_fmu` for the pump when given)."""
     directory = pathlib.Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / "OspSystemStructure.xml"
-    path.write_text(osp_structure(osp_sources(directory), step, overrides))
+    path.write_text(osp_structure(osp_sources(directory, pump_fmu), step, overrides, pump_fmu))
     return path
 
 
@@ -200,17 +233,17 @@ def _unit_elements(units, indent):
     return [f"{indent}<ssc:Unit name={quoteattr(name)}><ssc:BaseUnit {' '.join(f'{k}={quoteattr(v)}' for k, v in attrs.items())}/></ssc:Unit>" for name, attrs in units.items()]
 
 
-def ssv(component, values):
+def ssv(component, values, pump_fmu=None):
     """The component's parameter set: every value typed as the FMU declares it,
     Reals with the FMU's unit, defined in the set's Units."""
     lines = ['<?xml version="1.0" encoding="UTF-8"?>', f'<ssv:ParameterSet {_xmlns("ssc", "ssv")} version="1.0" name={quoteattr(component)}>', "  <ssv:Parameters>"]
     units = {}
     for name, value in values.items():
-        v = variable(component, name)
+        v = variable(component, name, pump_fmu)
         unit = ""
         if v["type"] == "Real" and v["unit"]:
             unit = f" unit={quoteattr(v['unit'])}"
-            units[v["unit"]] = base_unit(component, v["unit"])
+            units[v["unit"]] = base_unit(component, v["unit"], pump_fmu)
         lines.append(f"    <ssv:Parameter name={quoteattr(name)}><ssv:{v['type']} value={quoteattr(_text(value, v['type']))}{unit}/></ssv:Parameter>")
     lines.append("  </ssv:Parameters>")
     if units:
@@ -223,13 +256,13 @@ def ssv_path(component):
     return f"resources/{component}.ssv"
 
 
-def ssd(step=STEP, stop=STOP, overrides=None):
+def ssd(step=STEP, stop=STOP, overrides=None, pump_fmu=None):
     """SystemStructure.ssd: the two components (FMUs in resources/, connectors
     for their parameters and connected variables, a parameter binding to their
     .ssv), the connections, the units of the connectors, and a default
     experiment with libcosim's fixed-step algorithm."""
-    values = parameters(overrides)
-    check_connections()
+    values = parameters(overrides, pump_fmu)
+    check_connections(pump_fmu)
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<ssd:SystemStructureDescription {_xmlns("ssd", "ssc", "ssv", "osp")} version="1.0" name={quoteattr(NAME)}>',
@@ -237,16 +270,16 @@ def ssd(step=STEP, stop=STOP, overrides=None):
         "    <ssd:Elements>",
     ]
     units = {}
-    for c, d in COMPONENTS.items():
+    for c, d in components(pump_fmu).items():
         connected = [(inp, "input") for a, out, b, inp in CONNECTIONS if b == c] + [(out, "output") for a, out, b, inp in CONNECTIONS if a == c]
         lines.append(f'      <ssd:Component name={quoteattr(c)} source={quoteattr("resources/" + d["fmu"])} type="application/x-fmu-sharedlibrary">')
         lines.append("        <ssd:Connectors>")
         for name, kind in [(n, "parameter") for n in values[c]] + connected:
-            v = variable(c, name)
+            v = variable(c, name, pump_fmu)
             unit = ""
             if v["type"] == "Real" and v["unit"]:
                 unit = f" unit={quoteattr(v['unit'])}"
-                units[v["unit"]] = base_unit(c, v["unit"])
+                units[v["unit"]] = base_unit(c, v["unit"], pump_fmu)
             lines.append(f"          <ssd:Connector name={quoteattr(name)} kind={quoteattr(kind)}><ssc:{v['type']}{unit}/></ssd:Connector>")
         lines += [
             "        </ssd:Connectors>",
@@ -273,16 +306,18 @@ def ssd(step=STEP, stop=STOP, overrides=None):
     return "\n".join(lines)
 
 
-def write_ssp(path, fmu_dir=ROOT / "build", step=STEP, stop=STOP, overrides=None):
+def write_ssp(path, fmu_dir=ROOT / "build", step=STEP, stop=STOP, overrides=None, pump_fmu=None):
     """Writes the SSP package (a zip): SystemStructure.ssd, resources/*.ssv and
-    the two FMUs from fmu_dir. Entries carry a fixed date, so the same inputs
-    give the same bytes."""
+    the two FMUs from fmu_dir (the pump from `pump_fmu` when given). Entries
+    carry a fixed date, so the same inputs give the same bytes."""
     path = pathlib.Path(path)
-    values = parameters(overrides)
-    members = [("SystemStructure.ssd", ssd(step, stop, overrides).encode(), zipfile.ZIP_DEFLATED)]
-    members += [(ssv_path(c), ssv(c, values[c]).encode(), zipfile.ZIP_DEFLATED) for c in COMPONENTS]
+    values = parameters(overrides, pump_fmu)
+    comps = components(pump_fmu)
+    members = [("SystemStructure.ssd", ssd(step, stop, overrides, pump_fmu).encode(), zipfile.ZIP_DEFLATED)]
+    members += [(ssv_path(c), ssv(c, values[c], pump_fmu).encode(), zipfile.ZIP_DEFLATED) for c in comps]
     # an FMU is a zip already: stored, not compressed again
-    members += [("resources/" + d["fmu"], (pathlib.Path(fmu_dir) / d["fmu"]).read_bytes(), zipfile.ZIP_STORED) for d in COMPONENTS.values()]
+    sources = {c: d["path"] if c == "pump" and pump_fmu is not None else pathlib.Path(fmu_dir) / d["fmu"] for c, d in comps.items()}
+    members += [("resources/" + d["fmu"], sources[c].read_bytes(), zipfile.ZIP_STORED) for c, d in comps.items()]
     path.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(path, "w") as z:
         for name, data, compression in members:
@@ -301,9 +336,11 @@ def main():
     s.add_argument("--fmu-dir", default=str(ROOT / "build"))
     o = sub.add_parser("osp", help="write OspSystemStructure.xml into a directory")
     o.add_argument("directory", nargs="?", default=str(ROOT / "scripts" / "examples" / "osp"))
+    for x in (s, o):
+        x.add_argument("--pump-fmu", help="the pump's FMU file (default build/TubePump.fmu), e.g. build/TubePumpMap.fmu")
     a = ap.parse_args()
     try:
-        path = write_ssp(a.path, a.fmu_dir) if a.what == "ssp" else write_osp(a.directory)
+        path = write_ssp(a.path, a.fmu_dir, pump_fmu=a.pump_fmu) if a.what == "ssp" else write_osp(a.directory, pump_fmu=a.pump_fmu)
     except (ValueError, OSError) as e:
         sys.exit(f"coupled_system.py: {e}")
     print(f"built {path}" + (f" ({path.stat().st_size / 1e6:.1f} MB)" if a.what == "ssp" else ""))

@@ -172,9 +172,47 @@ def test_the_directional_derivative_matches_two_runs(pump):
     assert "`frequency`" in s.last_message()
 
 
-def test_the_map_fmu_takes_tubepumps_place_in_the_fmpy_master(map_md):
+# The swap tests' bed: the operating point of a linear pump curve on the bed's line
+# dp = R Q is Q* = Q0 R_p/(R_p + R). The bed starts at the operating head; the
+# first cycle's pulsating volume offsets it by some 0.5 dyne/cm2 at C = 0.2, which
+# decays with C/(1/R + 1/R_p) = 1.7 s: 8 s leave 0.3% of it. (C = 0.2 keeps the
+# head's swing, the pulsating flow into C, inside the map's heads 0 to 20.)
+SWAP_C, SWAP_R, SWAP_T = 0.2, 10.0, 8.0
+
+
+def operating_point(m):
+    node = next(n for n in m["fit"]["line"] if n["f"] == 4.0)
+    return node["Q0"] * node["R_p"] / (node["R_p"] + SWAP_R)
+
+
+def assert_on_the_pump_curve(t, q, dp, want):
     sys.path.insert(0, str(ROOT / "scripts" / "examples"))
     import cosim
+
+    qm = cosim.cycle_means(t, q, 4.0, SWAP_T - 2.0).mean()
+    pm = cosim.cycle_means(t, dp, 4.0, SWAP_T - 2.0).mean()
+    assert abs(qm - want) < 0.01 * abs(want), (qm, want)
+    assert abs(pm - SWAP_R * want) < 0.01 * abs(SWAP_R * want), (pm, SWAP_R * want)
+    assert np.ptp(q) > 0.1, "the flow pulsates: the waveform is played back"
+
+
+def explicit_fmpy_run(m):
+    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
+    import cosim
+
+    want = operating_point(m)
+    p = cosim.pump_map(map=json.dumps(m), pressure_head=SWAP_R * want)
+    w = cosim.windkessel(C=SWAP_C, R=SWAP_R, p_a_start=SWAP_R * want)
+    try:
+        return cosim.explicit(p, w, 0.01, SWAP_T)
+    finally:
+        p.free()
+        w.free()
+        cosim.cleanup()
+
+
+def test_the_map_fmu_takes_tubepumps_place_in_the_fmpy_master(map_md):
+    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
     import coupled_system
 
     # the connections name variables the map FMU has, with TubePump's types and units
@@ -184,26 +222,63 @@ def test_the_map_fmu_takes_tubepumps_place_in_the_fmpy_master(map_md):
         if name:
             tp = coupled_system.variable("pump", name)
             assert name in mine and (mine[name].causality, mine[name].type, mine[name].unit) == (tp["causality"], tp["type"], tp["unit"]), name
-    # the same master (explicit exchange at H = 0.01) on the map FMU: the operating
-    # point of a linear pump curve on the bed's line dp = R Q is Q* = Q0 R_p/(R_p + R).
-    # The bed starts at the operating head; the first cycle's pulsating volume
-    # offsets it by some 0.5 dyne/cm2 at C = 0.2, which decays with
-    # C/(1/R + 1/R_p) = 1.7 s: 8 s leave 0.3% of it. (C = 0.2 keeps the head's
-    # swing, the pulsating flow into C, inside the map's heads 0 to 20.)
+    # the same master (explicit exchange at H = 0.01) on the map FMU
     m = json.loads(TEST_MAP.read_text())
-    node = next(n for n in m["fit"]["line"] if n["f"] == 4.0)
-    C, R, T = 0.2, 10.0, 8.0
-    want = node["Q0"] * node["R_p"] / (node["R_p"] + R)
-    p = cosim.pump_map(map=json.dumps(m), pressure_head=R * want)
-    w = cosim.windkessel(C=C, R=R, p_a_start=R * want)
+    r = explicit_fmpy_run(m)
+    assert_on_the_pump_curve(r["t"], r["Q"], r["dp"], operating_point(m))
+
+
+def test_the_map_fmu_takes_tubepumps_place_in_libcosim(map_fmu, tmp_path):
+    # libcosim from the OspSystemStructure.xml that coupled_system.py writes, with
+    # only the pump's FMU file changed (and its start values: the map, the head);
+    # TubePump's own defaults (scene, threads) are not set on the map FMU.
+    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
+    import coupled_libcosim
+
+    m = json.loads(TEST_MAP.read_text())
+    want = operating_point(m)
+    t, q, dp = coupled_libcosim.run(
+        0.01, SWAP_C, SWAP_R, SWAP_T, directory=tmp_path, pump_fmu=map_fmu,
+        pump={"map": str(TEST_MAP), "pressure_head": SWAP_R * want}, windkessel={"p_a_start": SWAP_R * want},
+    )
+    xml = (tmp_path / "OspSystemStructure.xml").read_text()
+    assert "TubePumpMap.fmu" in xml and 'variable="scene"' not in xml, xml
+    assert_on_the_pump_curve(t, q, dp, want)
+    # both masters are Jacobi exchanges of the same steps: libcosim and the fmpy
+    # master agree to rounding (a wrong connection or step differs by O(0.1))
+    r = explicit_fmpy_run(m)
+    assert np.allclose(t, r["t"][1:])
+    assert np.abs(q - r["Q"][1:]).max() < 1e-9 and np.abs(dp - r["dp"][1:]).max() < 1e-9
+
+
+def test_the_iterated_coupling_takes_newton_steps_with_the_directional_derivative():
+    # The fmpy master's iterated coupling on the map FMU (it declares
+    # providesDirectionalDerivative): Newton with d step_loop_flow / d pressure_head
+    # from the FMU solves the step in two trials, where the secant needs a third
+    # (the map's step is linear in the head, and so is the Windkessel's). Both
+    # stop at tol = 1e-8 on the same fixed point: the heads agree to rounding.
+    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
+    import cosim
+
+    m = json.loads(TEST_MAP.read_text())
+    want = operating_point(m)
+
+    def run(**kw):
+        p = cosim.pump_map(map=json.dumps(m), pressure_head=SWAP_R * want)
+        w = cosim.windkessel(C=SWAP_C, R=SWAP_R, p_a_start=SWAP_R * want)
+        try:
+            assert p.provides_derivative and not w.provides_derivative
+            return cosim.iterated(p, w, 0.05, 2.0, tol=1e-8, **kw)
+        finally:
+            p.free()
+            w.free()
+
     try:
-        r = cosim.explicit(p, w, 0.01, T)
+        default, secant = run(), run(derivative=False)
     finally:
-        p.free()
-        w.free()
         cosim.cleanup()
-    qm = cosim.cycle_means(r["t"], r["Q"], 4.0, T - 2.0).mean()
-    pm = cosim.cycle_means(r["t"], r["dp"], 4.0, T - 2.0).mean()
-    assert abs(qm - want) < 0.01 * abs(want), (qm, want)
-    assert abs(pm - R * want) < 0.01 * abs(R * want), (pm, R * want)
-    assert np.ptp(r["Q"]) > 0.1, "the flow pulsates: the waveform is played back"
+    assert (default["trials"] == 2).all(), np.unique(default["trials"], return_counts=True)
+    assert (secant["trials"] >= 3).all(), np.unique(secant["trials"], return_counts=True)
+    assert default["trials"].sum() < secant["trials"].sum()
+    assert np.abs(default["dp"] - secant["dp"]).max() < 1e-9 and np.abs(default["Q"] - secant["Q"]).max() < 1e-9
+    assert np.ptp(default["dp"]) > 0.5, "the head moves within the run: the steps are not trivially converged"
