@@ -3,7 +3,8 @@ into the one versioned JSON file that TubePumpMap.fmu plays back.
 
     python3 scripts/results/pump_map.py shipped                       # resources/maps/paper_loop.json from docs/results/long/warm/*
     python3 scripts/results/pump_map.py build --sets DIR [DIR ...] --out MAP.json [--a0 0.64 --d0 0.5 --grid-f 4]
-    python3 scripts/results/pump_map.py report MAP.json                # coverage, fit and errors as markdown
+    python3 scripts/results/pump_map.py report MAP.json [--offgrid DIR] # coverage, fit and errors as markdown
+    .venv/bin/python scripts/results/pump_map.py time                  # the 0-D pump's run time in fmpy (docs/pumpmap/runtime_0d.json)
     python3 scripts/results/pump_map.py sweep --scene my_loop.json --base STATE.json.gz --dir DIR \
         --f 1,2,4 --heads 0,20 [--grid-f 4 --a 0.32,0.64 --d 0.2,0.5] [--run 6 --window 3] --out MAP.json
 
@@ -32,7 +33,15 @@ The map (format `tubepump-pump-map`, version 1):
 - errors: the fit's residuals, leave-one-out along the line and the grid (each
   interior node predicted from its neighbours), the waveform's max/min/reverse
   fraction rebuilt from the harmonics against the run's phase-averaged ones, and
-  the stated interpolation error the FMU's tests hold it to.
+  the stated interpolation error the FMU's tests hold it to; with `--offgrid`
+  (`shipped`: the sweep's set `offgrid`) every point of a set on no grid line
+  against the map's prediction (`predict`, the FMU's interpolation).
+
+`shipped` also writes the table "error against run time": the 0-D pump (its
+wall time per simulated second in fmpy, measured by `time` into
+docs/pumpmap/runtime_0d.json), the 3-D points of the map's sweep (their records'
+wall time) and the 3-D resolutions of docs/results/resolution/resolution.csv
+(whichever are complete), in one list.
 """
 from __future__ import annotations
 
@@ -49,6 +58,8 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 WARM = ROOT / "docs" / "results" / "long" / "warm"
 SHIPPED = ROOT / "resources" / "maps" / "paper_loop.json"
+RESOLUTION = ROOT / "docs" / "results" / "resolution" / "resolution.csv"
+RUNTIME_0D = ROOT / "docs" / "pumpmap" / "runtime_0d.json"
 # the shipped sweep's sets (scripts/results/warm_sweep.sh), in the order it runs them
 SHIPPED_SETS = ["curve_f4", "curve_f2.45", "curve_f1.2", "map_freq", "map_lowf", "map_ad"]
 FORMAT, VERSION = "tubepump-pump-map", 1
@@ -127,7 +138,7 @@ def lerp(a, b, w):
     return a + w * (b - a)
 
 
-def predict(node_lo, node_hi, w, dp):
+def between(node_lo, node_hi, w, dp):
     q0 = lerp(node_lo["Q0"], node_hi["Q0"], w)
     r_p = lerp(node_lo["R_p"], node_hi["R_p"], w)
     return q0 - dp / r_p
@@ -140,13 +151,71 @@ def leave_one_out(axis_nodes, coord, groups, label):
         lo, mid, hi = axis_nodes[i - 1], axis_nodes[i], axis_nodes[i + 1]
         w = (mid[coord] - lo[coord]) / (hi[coord] - lo[coord])
         for p in groups[mid["node_key"]]:
-            pred = predict(lo, hi, w, p["dp"])
+            pred = between(lo, hi, w, p["dp"])
             out.append({"along": label, "f": p["f"], "a": p["a"], "d": p["d"], "dp": p["dp"], "measured": p["mean_loop_flow"],
                         "predicted": pred, "error": pred - p["mean_loop_flow"]})
     return out
 
 
-def build(set_dirs, a0=None, d0=None, grid_f=None, command=None, need_heads=None):
+def _segment(xs, x):
+    """The segment of a sorted axis that holds x (clamped) and its upper end's weight (as map.rs)."""
+    if len(xs) == 1:
+        return 0, 0.0
+    i = min(max(sum(1 for v in xs if v <= x), 1), len(xs) - 1) - 1
+    return i, min(max((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0), 1.0)
+
+
+def outside(m, f, a, d, dp):
+    """Why (f, a, d, dp) lies outside the map's box (the FMU refuses it), or None."""
+    fit, tol = m["fit"], 1e-9
+    fs = [n["f"] for n in fit["line"]]
+    a_lo, a_hi = (fit["grid"]["a"][0], fit["grid"]["a"][-1]) if fit["grid"] else (fit["reference"]["a"],) * 2
+    d_lo, d_hi = (fit["grid"]["d"][0], fit["grid"]["d"][-1]) if fit["grid"] else (fit["reference"]["d"],) * 2
+    for what, x, lo, hi in (("f", f, fs[0], fs[-1]), ("a", a, a_lo, a_hi), ("d", d, d_lo, d_hi), ("dp", dp, *fit["heads"])):
+        if not lo - tol * max(1.0, abs(lo)) <= x <= hi + tol * max(1.0, abs(hi)):
+            return f"{what} = {x:g} outside {lo:g}..{hi:g}"
+    return None
+
+
+def predict(m, f, a, d, dp):
+    """The map's cycle-mean flow at (f, a, d) against the held head dp, as
+    TubePumpMap.fmu interpolates it (crates/pumpmap/src/map.rs: linear in f on the
+    line, the (a, d) factor bilinear on the grid): Q0 - dp/R_p. Inside the box only."""
+    fit = m["fit"]
+    line = fit["line"]
+    i, w = _segment([n["f"] for n in line], f)
+    j = min(i + 1, len(line) - 1)
+    q0, r_p = lerp(line[i]["Q0"], line[j]["Q0"], w), lerp(line[i]["R_p"], line[j]["R_p"], w)
+    g = fit["grid"]
+    if g:
+        ia, wa = _segment(g["a"], a)
+        jd, wd = _segment(g["d"], d)
+        pick = lambda x, y: g["nodes"][min(x, len(g["a"]) - 1)][min(y, len(g["d"]) - 1)]
+        def at(key):
+            lo = lerp(pick(ia, jd)[key], pick(ia, jd + 1)[key], wd)
+            hi = lerp(pick(ia + 1, jd)[key], pick(ia + 1, jd + 1)[key], wd)
+            return lerp(lo, hi, wa)
+        centre = next(n for n in line if key(n["f"]) == key(g["f"]))
+        q0, r_p = q0 * at("Q0") / centre["Q0"], r_p * at("R_p") / centre["R_p"]
+    return q0 - dp / r_p
+
+
+def offgrid_errors(m, set_dirs):
+    """Every point of the sets (3-D runs on no grid line) against the map's
+    prediction, with the stated interpolation error beside it."""
+    out = []
+    for d in set_dirs:
+        _, rows = read_set(d)
+        for p in rows:
+            why = outside(m, p["f"], p["a"], p["d"], p["dp"])
+            pred = None if why else predict(m, p["f"], p["a"], p["d"], p["dp"])
+            out.append({"set": p["set"], "f": p["f"], "a": p["a"], "d": p["d"], "dp": p["dp"], "measured": p["mean_loop_flow"],
+                        "cycle_mean_sd": p["cycle_mean_sd"], "predicted": pred, "error": None if why else pred - p["mean_loop_flow"],
+                        "outside": why})
+    return out
+
+
+def build(set_dirs, a0=None, d0=None, grid_f=None, command=None, need_heads=None, offgrid=None):
     """The map from the sets' points; with `need_heads` (lo, hi) a node whose heads
     do not span them is left out (a sweep under way), so that the map's heads do."""
     scenes, points = [], []
@@ -295,6 +364,10 @@ def build(set_dirs, a0=None, d0=None, grid_f=None, command=None, need_heads=None
         "fit": fit,
         "errors": errors,
     }
+    if offgrid:
+        header["errors"]["offgrid"] = offgrid_errors(header, offgrid)
+        inside = [abs(e["error"]) for e in header["errors"]["offgrid"] if e["error"] is not None]
+        header["errors"]["offgrid_max_error"] = max(inside) if inside else None
     return header
 
 
@@ -355,7 +428,13 @@ def report(m):
         out.append(f"| {f:g} | {a:g} | {d:g} | {n['Q0']:.4f} | {n['R_p']:.2f}{se} | {', '.join(f'{h:g}' for h in n['heads'])} | {n['max_residual']:.2g} | {wv} |")
     out.append("")
     if e["leave_one_out"]:
-        out.append("Leave-one-out (each interior node from its two neighbours):")
+        interior = {"f": max(0, len(fit["line"]) - 2)}
+        if fit["grid"]:
+            na, nd = len(fit["grid"]["a"]), len(fit["grid"]["d"])
+            interior["a"], interior["d"] = max(0, na - 2) * nd, max(0, nd - 2) * na
+        done = {k: len({(r["f"], r["a"], r["d"]) for r in e["leave_one_out"] if r["along"] == k}) for k in interior}
+        out.append("Leave-one-out (each interior node from its two neighbours): "
+                   + "; ".join(f"along {k}: {done[k]} of {interior[k]} interior nodes" for k in interior) + ".")
         out.append("")
         out.append("| along | f | a | d | dp | 3-D [cm3/s] | predicted | error |")
         out.append("|---|---|---|---|---|---|---|---|")
@@ -363,9 +442,103 @@ def report(m):
             out.append(f"| {r['along']} | {r['f']:g} | {r['a']:g} | {r['d']:g} | {r['dp']:g} | {r['measured']:.4f} | {r['predicted']:.4f} | {r['error']:+.4f} |")
         out.append("")
     stated = e["interpolation_error"]
+    if e.get("offgrid") is not None:
+        out.append(offgrid_table(e["offgrid"], stated))
+        out.append("")
     out.append(f"Stated interpolation error: {'none (no interior node)' if stated is None else f'{stated:.4f} cm3/s'} "
                f"(largest leave-one-out error + the largest cycle-mean sd, {e['cycle_mean_sd_max']:.4f}); largest fit residual {e['max_fit_residual']:.3g} cm3/s.")
     return "\n".join(out)
+
+
+def offgrid_table(rows, stated):
+    if not rows:
+        return "Off-grid 3-D checks: none run yet."
+    out = ["Off-grid 3-D checks (points on no grid line of the map, each against the map's prediction, which the FMU "
+           "returns to 1e-9: tests/fmu/test_pumpmap.py):", "",
+           "| f [Hz] | a [cm] | d | dp | 3-D [cm3/s] (cycle-mean sd) | map | error | stated error | within |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        sd = f" ({r['cycle_mean_sd']:.3f})" if r["cycle_mean_sd"] is not None and math.isfinite(r["cycle_mean_sd"]) else ""
+        if r["outside"]:
+            out.append(f"| {r['f']:g} | {r['a']:g} | {r['d']:g} | {r['dp']:g} | {r['measured']:.4f}{sd} | outside the map ({r['outside']}) | | | |")
+            continue
+        within = "n/a" if stated is None else ("yes" if abs(r["error"]) <= stated else "**no**")
+        st = "none" if stated is None else f"{stated:.4f}"
+        out.append(f"| {r['f']:g} | {r['a']:g} | {r['d']:g} | {r['dp']:g} | {r['measured']:.4f}{sd} | {r['predicted']:.4f} | {r['error']:+.4f} | {st} | {within} |")
+    return "\n".join(out)
+
+
+def runtime_table(m, warm=WARM, resolution=RESOLUTION, runtime_0d=RUNTIME_0D):
+    """One list from microseconds to hours: the 0-D pump, the 3-D points of the
+    map's sweep, the 3-D resolutions; each with its run time per simulated
+    second and its error in the cycle-mean flow, with what that error is against."""
+    e = m["errors"]
+    out = ["Error against run time (the error of the cycle-mean flow, cm3/s; a 3-D resolution's against the finest complete "
+           "one, the 0-D pump's against the 3-D at resolution 1, the map's):", "",
+           "| model | wall per simulated s [s] | measured how | error [cm3/s] | against |",
+           "|---|---|---|---|---|"]
+    if runtime_0d.exists():
+        t = json.loads(runtime_0d.read_text())
+        err = [f"stated {e['interpolation_error']:.3f}" if e.get("interpolation_error") is not None else None,
+               f"off-grid max {e['offgrid_max_error']:.3f}" if e.get("offgrid_max_error") is not None else None,
+               f"fit residual max {e['max_fit_residual']:.3f}"]
+        out.append(f"| TubePumpMap.fmu (0-D) | {t['wall_per_sim_s']:.2g} | fmpy, H = {t['H']:g} s, {t['t_end']:g} s simulated, "
+                   f"load {t['load']:.1f} | {', '.join(x for x in err if x)} | the 3-D points (resolution 1) |")
+    else:
+        out.append(f"| TubePumpMap.fmu (0-D) | not measured | (run `.venv/bin/python scripts/results/pump_map.py time`) | | |")
+    pts = [p for p in m["points"] if p.get("wall_s") and p["t_end"] > p["t_base"]]
+    if pts:
+        per = sorted(p["wall_s"] / (p["t_end"] - p["t_base"]) for p in pts)
+        loads = [p["max_load"] for p in pts if p.get("max_load") is not None]
+        out.append(f"| TubePump.fmu `{m['scene']['name']}`, resolution 1, the map's {len(pts)} points | {per[len(per) // 2]:.1f} "
+                   f"(median; {per[0]:.1f}-{per[-1]:.1f}) | the records' wall time, one thread, loaded host"
+                   + (f" (load up to {max(loads):.1f})" if loads else "") + f" | cycle-mean sd up to {e['cycle_mean_sd_max']:.3f} | itself (the spread of its cycle means) |")
+    if resolution.exists():
+        rows = list(csv.DictReader(open(resolution)))
+        num = lambda r, k: float(r[k]) if r.get(k) not in (None, "", "None") else None
+        if rows:
+            finest = rows[-1]
+            for r in rows:
+                quiet, loaded = num(r, "s_per_sim_s_1thread"), num(r, "wall_per_sim_s")
+                how = "quiet bench, one thread" if quiet is not None else "the records' wall time, loaded host"
+                dq0 = abs(num(r, "Q0") - num(finest, "Q0"))
+                dq20 = abs(num(r, "Q20") - num(finest, "Q20"))
+                err = "0 (the reference)" if r is finest else f"Q0 {dq0:.3f}, Q(20) {dq20:.3f}"
+                out.append(f"| TubePump.fmu paper_loop at 4 Hz, resolution {r['resolution']} ({r['grid']}, dt {float(r['dt']):.3g} s) | "
+                           f"{quiet if quiet is not None else loaded:.1f} | {how} | {err} | resolution {finest['resolution']} |")
+        else:
+            out.append("| 3-D resolutions | | docs/results/resolution/resolution.csv has no complete resolution yet | | |")
+    else:
+        out.append("| 3-D resolutions | | not yet measured (docs/results/resolution/resolution.csv absent: the study is under way) | | |")
+    return "\n".join(out)
+
+
+def time_0d(t_end=10.0, H=0.01, out=RUNTIME_0D):
+    """The 0-D pump's wall time per simulated second in fmpy (one instance, the
+    shipped map, 4 Hz, a held head), the best of three runs."""
+    import os
+    import time as clock
+
+    sys.path.insert(0, str(ROOT / "scripts" / "examples"))
+    import cosim
+
+    best = math.inf
+    for _ in range(3):
+        p = cosim.pump_map(pressure_head=10.0)
+        n = int(round(t_end / H))
+        t0 = clock.perf_counter()
+        for _ in range(n):
+            p.step(H)
+        best = min(best, clock.perf_counter() - t0)
+        p.free()
+    cosim.cleanup()
+    load = os.getloadavg()[0]
+    rec = {"wall_per_sim_s": best / t_end, "H": H, "t_end": t_end, "steps": int(round(t_end / H)), "load": load,
+           "fmu": "build/TubePumpMap.fmu", "how": "fmpy FMU2Slave.doStep in a loop, the head held, the best of three runs",
+           "made": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(rec, indent=1) + "\n")
+    print(f"pump_map.py: {out.relative_to(ROOT)}: {1e3 * rec['wall_per_sim_s']:.2f} ms per simulated second (load {load:.1f})")
 
 
 def floats(text):
@@ -379,6 +552,7 @@ def main():
     b.add_argument("--sets", nargs="+", required=True, help="set folders (each with points.csv and base_scene.json)")
     b.add_argument("--out", required=True)
     b.add_argument("--heads", help="LO,HI: leave out the nodes whose heads do not span them")
+    b.add_argument("--offgrid", nargs="*", default=[], help="sets of 3-D points on no grid line: each against the map")
     for s in (b,):
         s.add_argument("--a0", type=float)
         s.add_argument("--d0", type=float)
@@ -387,6 +561,10 @@ def main():
     sh.add_argument("--warm", default=str(WARM), help="where the sets are (default docs/results/long/warm)")
     r = sub.add_parser("report", help="a map's coverage, fit and errors as markdown")
     r.add_argument("map")
+    r.add_argument("--offgrid", nargs="*", default=[], help="sets of 3-D points on no grid line: each against the map")
+    ti = sub.add_parser("time", help="the 0-D pump's run time in fmpy (run with .venv/bin/python, after scripts/build_fmu.sh)")
+    ti.add_argument("--t-end", type=float, default=10.0)
+    ti.add_argument("--H", type=float, default=0.01)
     w = sub.add_parser("sweep", help="run the points of a map for any loop scene (warm_points.py), then build it")
     w.add_argument("--scene", required=True, help="a built-in loop scene or a scene JSON file")
     w.add_argument("--base", required=True, help="a saved state of that scene to start every point from")
@@ -404,20 +582,27 @@ def main():
     w.add_argument("--out", required=True)
     a = ap.parse_args()
     if a.what == "build":
-        write(build(a.sets, a.a0, a.d0, a.grid_f, need_heads=floats(a.heads) if a.heads else None), a.out)
+        write(build(a.sets, a.a0, a.d0, a.grid_f, need_heads=floats(a.heads) if a.heads else None, offgrid=a.offgrid), a.out)
     elif a.what == "report":
-        print(report(json.loads(pathlib.Path(a.map).read_text())))
+        m = json.loads(pathlib.Path(a.map).read_text())
+        if a.offgrid:
+            m["errors"]["offgrid"] = finite_only(offgrid_errors(m, a.offgrid))
+        print(report(m))
+    elif a.what == "time":
+        time_0d(a.t_end, a.H)
     elif a.what == "shipped":
         sets = [pathlib.Path(a.warm) / s for s in SHIPPED_SETS]
         # every node of the shipped sweep runs at 0 and 20 (the curves at more): a node
         # still under way is left out until it has both
-        m = build(sets, 0.64, 0.5, 4.0, command="python3 scripts/results/pump_map.py shipped", need_heads=(0.0, 20.0))
+        m = build(sets, 0.64, 0.5, 4.0, command="python3 scripts/results/pump_map.py shipped", need_heads=(0.0, 20.0),
+                  offgrid=[pathlib.Path(a.warm) / "offgrid"])
         write(m, SHIPPED)
         # docs/pumpmap.md quotes the report between its markers
         doc = ROOT / "docs" / "pumpmap.md"
         text = doc.read_text()
         i, j = text.index(REPORT_BEGIN) + len(REPORT_BEGIN), text.index(REPORT_END)
-        doc.write_text(text[:i] + "\n" + report(finite_only(m)) + "\n" + text[j:])
+        m = finite_only(m)
+        doc.write_text(text[:i] + "\n" + report(m) + "\n\n" + runtime_table(m, pathlib.Path(a.warm)) + "\n" + text[j:])
         print(f"pump_map.py: {doc.relative_to(ROOT)}: the shipped map's report")
     else:
         base = json.load(__import__("gzip").open(a.base, "rt") if a.base.endswith(".gz") else open(a.base))

@@ -83,8 +83,12 @@ def test_the_map_fmu_validates(map_fmu):
 def test_every_map_point_is_returned_within_the_fit_residual(pump, map_fmu, which):
     m = json.loads(TEST_MAP.read_text()) if which == "test" else shipped_map(map_fmu)
     text = json.dumps(m)
-    residuals = m["errors"]["fit_residuals"]
+    # a node's heads may reach past the map's (the heads every node was run at):
+    # the FMU refuses those, so the points inside the map's heads are returned
+    lo, hi = m["fit"]["heads"]
+    residuals = [r for r in m["errors"]["fit_residuals"] if lo <= r["dp"] <= hi]
     assert residuals, "the map lists the points it was fitted from"
+    assert {r["dp"] for r in residuals} >= {lo, hi}, "every node was run at the map's heads"
     for k, r in enumerate(residuals):
         s = pump(name=f"point{k}")
         got = held(s, r["f"], r["a"], r["d"], r["dp"], text)["cycle_loop_flow"]
@@ -112,6 +116,33 @@ def test_a_point_between_grid_values_is_within_the_stated_error_of_the_3d_run(pu
         assert off_line and grid["heads"][0] < dp < grid["heads"][1], r
         got = held(pump(name=f"ref{k}"), f, a, d, dp, text)["cycle_loop_flow"]
         assert abs(got - float(r["mean_loop_flow"])) <= stated, (r["name"], got, float(r["mean_loop_flow"]), stated)
+
+
+def test_between_nodes_the_fmu_interpolates_as_the_map_says(pump):
+    # The stated error (0.43 cm3/s on this map) is wide against the flows (a few
+    # tenths), so the 3-D check above would pass a nearest-node map too: here the
+    # FMU is held to the interpolation itself, at points inside segments (off the
+    # nodes, unequal weights) along f, a, d and all three: linear in f on the line,
+    # the (a, d) factor bilinear on the grid (pump_map.predict writes it out; the
+    # report's off-grid table uses it). A nearest-node or spline interpolation
+    # misses by 0.01-0.1 cm3/s.
+    sys.path.insert(0, str(ROOT / "scripts" / "results"))
+    import pump_map
+
+    m = json.loads(TEST_MAP.read_text())
+    text = json.dumps(m)
+    points = [(3.3, 0.64, 0.5, 4.0), (4.7, 0.64, 0.5, 15.0), (4.0, 0.52, 0.5, 10.0), (4.0, 0.64, 0.43, 10.0),
+              (4.0, 0.5, 0.47, 6.0), (3.6, 0.55, 0.42, 12.0), (4.8, 0.6, 0.48, 18.0)]
+    for k, (f, a, d, dp) in enumerate(points):
+        assert pump_map.outside(m, f, a, d, dp) is None
+        want = pump_map.predict(m, f, a, d, dp)
+        got = held(pump(name=f"mid{k}"), f, a, d, dp, text)["cycle_loop_flow"]
+        assert abs(got - want) < 1e-9, ((f, a, d, dp), got, want)
+    # and the prediction is the weights' mix of the nodes: at f = 3.3 (weight 0.3
+    # of 4 Hz) Q0 and R_p are 0.7 of the 3-Hz node's and 0.3 of the 4-Hz node's
+    lo, hi = m["fit"]["line"][0], m["fit"]["line"][1]
+    q0, r_p = 0.7 * lo["Q0"] + 0.3 * hi["Q0"], 0.7 * lo["R_p"] + 0.3 * hi["R_p"]
+    assert abs(pump_map.predict(m, 3.3, 0.64, 0.5, 4.0) - (q0 - 4.0 / r_p)) < 1e-12
 
 
 def test_inputs_outside_the_map_are_refused_with_its_bounds(pump):
