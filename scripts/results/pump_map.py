@@ -434,7 +434,7 @@ def report(m):
             interior["a"], interior["d"] = max(0, na - 2) * nd, max(0, nd - 2) * na
         done = {k: len({(r["f"], r["a"], r["d"]) for r in e["leave_one_out"] if r["along"] == k}) for k in interior}
         out.append("Leave-one-out (each interior node from its two neighbours): "
-                   + "; ".join(f"along {k}: {done[k]} of {interior[k]} interior nodes" for k in interior) + ".")
+                   + "; ".join(f"along {k}: {done[k]} of {interior[k]} interior nodes" for k in interior if interior[k]) + ".")
         out.append("")
         out.append("| along | f | a | d | dp | 3-D [cm3/s] | predicted | error |")
         out.append("|---|---|---|---|---|---|---|---|")
