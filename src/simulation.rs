@@ -71,7 +71,7 @@ impl Simulation {
         let Assembly { structure, tube, baffle } = structure::assemble(&scene);
         let pumping = Pumping::for_scene(&scene, &structure, tube.as_ref());
         let threads = worker_threads(scene.threads, &grid);
-        let (measures, diag, tracers) = Measures::new(&scene, &grid, &structure, tube.as_ref(), baffle.as_ref(), threads);
+        let (measures, diag, tracers) = Measures::new(&scene, &grid, &structure, tube.as_ref(), baffle.as_ref());
         let pool = if threads > 1 {
             Some(
                 rayon::ThreadPoolBuilder::new()
@@ -83,7 +83,11 @@ impl Simulation {
             None
         };
         let (n, np, ntracers) = (grid.len(), structure.len(), tracers.len());
-        let solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection, threads);
+        let mut solver = FluidSolver::new(grid, scene.scheme, scene.rho, scene.mu, scene.advection, threads);
+        if baffle.is_some() {
+            // the loop's plane fluxes (docs/method.md 9), from the spectrum
+            solver.keep_plane_sums();
+        }
         let spreader = Spreader::new(&grid, np, threads);
         let force_shares = structure.force_shares(threads);
         Ok(Simulation {
@@ -277,6 +281,7 @@ impl Simulation {
             amplitude: self.forcing.amplitude,
             duty: self.forcing.duty,
             pressure_head: self.pressure_head,
+            plane_sums: self.solver.plane_sums(),
         };
         let measured = self.measures.after_step(&mut self.diag, &view, dt, stats);
         laps.lap(&mut self.stage_times, Stage::Diagnostics);

@@ -9,7 +9,6 @@ use crate::pumping::Pumping;
 use crate::scene::Scene;
 use crate::structure::{baffle, circle, BaffleGeometry, Structure, TubeGeometry};
 use crate::Error;
-use rayon::prelude::*;
 
 /// What a step leaves to measure (borrowed from the simulation).
 pub struct StepView<'a> {
@@ -29,6 +28,9 @@ pub struct StepView<'a> {
     pub amplitude: f64,
     pub duty: f64,
     pub pressure_head: f64,
+    /// with a sealed loop: per z node plane, sum over i, j of u^{n+1}_z (the
+    /// fluid solver's, from the spectrum)
+    pub plane_sums: Option<&'a [f64]>,
 }
 
 /// The measuring instruments a scene asks for, and what they remember between
@@ -39,10 +41,6 @@ pub struct Measures {
     /// ring nearest the pump centre, for the wall displacement
     pub centre_ring: usize,
     pub marks: CycleMarks,
-    /// per z plane: sum of u_z (the loop's plane fluxes; empty without a baffle)
-    pub plane_sums: Vec<f64>,
-    /// the worker threads the plane sums are split between (the step's pool)
-    pub workers: usize,
 }
 
 /// P^n = sum over pumping points of kappa_t (Z^n - X^n).U w, erg/s, with U the
@@ -87,28 +85,10 @@ pub fn backflow_ratio(forward_volume: f64, reverse_volume: f64) -> f64 {
     }
 }
 
-/// Q_loop's spread over the z node planes: the largest |sum_ij u_z h^2 - Q_loop|.
-/// With `workers` > 1 the planes are split between them, each summing its own
-/// planes over the lines in line order, so every plane's sum is the same on
-/// any number of workers.
-pub fn plane_flux_deviation(uz: &[f64], nxy: usize, nz: usize, h: f64, q_loop: f64, sums: &mut [f64], workers: usize) -> f64 {
-    let part = nz.div_ceil(workers.max(1));
-    let sum_planes = |(t, part_sums): (usize, &mut [f64])| {
-        let (z0, len) = (t * part, part_sums.len());
-        part_sums.iter_mut().for_each(|s| *s = 0.0);
-        for l in 0..nxy {
-            let at = l * nz + z0;
-            for (s, v) in part_sums.iter_mut().zip(&uz[at..at + len]) {
-                *s += v;
-            }
-        }
-    };
-    if workers > 1 {
-        sums.par_chunks_mut(part).enumerate().for_each(sum_planes);
-    } else {
-        sum_planes((0, sums));
-    }
-    sums.iter().map(|s| (s * h * h - q_loop).abs()).fold(0.0, f64::max)
+/// Q_loop's spread over the z node planes: the largest |sum_ij u_z h^2 - Q_loop|,
+/// from the plane sums of u_z.
+pub fn plane_flux_deviation(plane_sums: &[f64], h: f64, q_loop: f64) -> f64 {
+    plane_sums.iter().map(|s| (s * h * h - q_loop).abs()).fold(0.0, f64::max)
 }
 
 impl Measures {
@@ -122,7 +102,6 @@ impl Measures {
         structure: &Structure,
         tube: Option<&TubeGeometry>,
         baffle: Option<&BaffleGeometry>,
-        workers: usize,
     ) -> (Measures, Diagnostics, Vec<[f64; 3]>) {
         let stations = match (scene.tube(), tube) {
             (Some(t), Some(g)) if t.n_stations > 0 => Some(Stations::new(t, grid, g)),
@@ -172,8 +151,7 @@ impl Measures {
             metrics_period: scene.metrics_period,
             sealed_loop: baffle.map(|_| LoopCycle::fresh(0.0, 0.0)),
         };
-        let plane_sums = if baffle.is_some() { vec![0.0; grid.nz] } else { Vec::new() };
-        (Measures { stations, mixing, centre_ring, marks, plane_sums, workers }, diag, tracers)
+        (Measures { stations, mixing, centre_ring, marks }, diag, tracers)
     }
 
     /// Section 7's and 9's diagnostics after a step, and the stability guard
@@ -233,8 +211,10 @@ impl Measures {
             l.hydraulic_work += dt * l.hydraulic_power;
             lc.record(l.flow, dt);
             (l.baffle_dz_mean, l.baffle_dz_min, l.baffle_dz_max) = baffle::displacement(&s.structure.points, b);
-            l.plane_flux_deviation =
-                plane_flux_deviation(uz, s.grid.nx * s.grid.ny, s.grid.nz, h, l.flow, &mut self.plane_sums, self.workers);
+            // (a loop's solver keeps the plane sums: Simulation::new)
+            if let Some(sums) = s.plane_sums {
+                l.plane_flux_deviation = plane_flux_deviation(sums, h, l.flow);
+            }
         }
         // the last complete cycle: between the last two steps at which the
         // window's index increased (t = 0 counts as the first)
@@ -278,38 +258,5 @@ impl Measures {
             d.mixing = Some(m.index(entropy));
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::plane_flux_deviation;
-
-    #[test]
-    fn plane_sums_are_the_same_on_any_number_of_workers() {
-        // values of mixed sign and magnitude, so that any other order of the
-        // sums rounds differently
-        let (nxy, nz) = (37, 23);
-        let mut seed = 77u64;
-        let uz: Vec<f64> = (0..nxy * nz)
-            .map(|_| {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 7) as i32 - 3)
-            })
-            .collect();
-        let mut want = vec![0.0; nz];
-        for (z, w) in want.iter_mut().enumerate() {
-            for l in 0..nxy {
-                *w += uz[l * nz + z];
-            }
-        }
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
-        for workers in 1..=5 {
-            let mut sums = vec![f64::NAN; nz];
-            let dev = pool.install(|| plane_flux_deviation(&uz, nxy, nz, 0.5, 0.1, &mut sums, workers));
-            assert!(sums.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits()), "{workers} workers: {sums:?} vs {want:?}");
-            let want_dev = want.iter().map(|s| (s * 0.25 - 0.1).abs()).fold(0.0, f64::max);
-            assert_eq!(dev.to_bits(), want_dev.to_bits(), "{workers} workers");
-        }
     }
 }

@@ -81,6 +81,23 @@ pub struct FluidSolver {
     line_stats: Vec<LineStats>,
     /// a uniform body force on every node, dyne/cm^3 (the load of docs/method.md 9)
     pub body_force: [f64; 3],
+    /// with a sealed loop (docs/method.md 9): the plane sums of u^{n+1}_z,
+    /// sum over i, j of u_z(i, j, k) per z node plane k, taken from the
+    /// spectrum's (kx, ky) = (0, 0) line (see `plane_sums`)
+    plane_sums: Option<PlaneSums>,
+}
+
+/// The plane sums of u_z from the spectrum: the sum over a z plane of u_z is
+/// Nx Ny times the (kx, ky) = (0, 0) mode's z series, so one z transform of
+/// that line gives every plane's sum (equal to the sums over the nodes to
+/// rounding), where summing the nodes reads the whole field once more.
+struct PlaneSums {
+    /// the (0, 0) coefficient of u_z's divided spectrum, per kz
+    modes: Vec<Complex64>,
+    /// the line the z transform consumes, and its scratch
+    tile: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+    sums: Vec<f64>,
 }
 
 impl FluidSolver {
@@ -135,6 +152,36 @@ impl FluidSolver {
             line_sums: vec![[0.0; 3]; nx * ny],
             line_stats: vec![LineStats::default(); nx * ny],
             body_force: [0.0; 3],
+            plane_sums: None,
+        }
+    }
+
+    /// Keep the plane sums of u_z from now on (a sealed loop's plane fluxes,
+    /// docs/method.md 9); they are read with [`FluidSolver::plane_sums`].
+    pub fn keep_plane_sums(&mut self) {
+        let zero = Complex64::new(0.0, 0.0);
+        let scratch_len = self.c2r.as_ref().map_or(0, |p| p.get_scratch_len());
+        self.plane_sums = Some(PlaneSums {
+            modes: vec![zero; self.nzc],
+            tile: vec![zero; self.nzc],
+            scratch: vec![zero; scratch_len],
+            sums: vec![0.0; self.grid.nz],
+        });
+    }
+
+    /// Per z node plane k, sum over i, j of u^{n+1}_z(i, j, k) after the last
+    /// step (cm/s; h^2 times it is the plane's flux), when kept.
+    pub fn plane_sums(&self) -> Option<&[f64]> {
+        self.plane_sums.as_ref().map(|p| &p.sums[..])
+    }
+
+    /// The plane sums from the (0, 0) modes the projection left (after `solve`).
+    fn finish_plane_sums(&mut self) {
+        let nxy = (self.grid.nx * self.grid.ny) as f64;
+        if let Some(p) = &mut self.plane_sums {
+            p.tile.copy_from_slice(&p.modes);
+            transforms::inverse_z(&self.c2r, &mut p.tile, &mut p.sums, &mut p.scratch);
+            p.sums.iter_mut().for_each(|s| *s *= nxy);
         }
     }
 
@@ -193,10 +240,14 @@ impl FluidSolver {
                 self.transform_xy(c, true);
             }
             self.project_and_divide(division);
+            if let Some(p) = &mut self.plane_sums {
+                p.modes[0] = self.spec[2][0];
+            }
             for c in 0..3 {
                 self.transform_xy(c, false);
             }
         }
+        self.finish_plane_sums();
         laps.lap(times, Stage::PlanesProjection);
         advection_force_z
     }

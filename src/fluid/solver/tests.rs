@@ -91,3 +91,40 @@ fn shear_wave_decays_at_the_discrete_viscous_rate() {
     }
     assert!(factor < 0.9, "the test should see real decay ({factor})");
 }
+
+#[test]
+fn plane_sums_from_the_spectrum_are_the_sums_over_the_nodes() {
+    // even and odd Nz (the Nyquist bin), and 2-D; one and three threads
+    for grid in [Grid::new(8, 12, 20, 0.25), Grid::new(6, 4, 15, 0.25), Grid::new(16, 16, 1, 0.125)] {
+        let mut kept = Vec::new();
+        for threads in [1, 3] {
+            let mut solver = FluidSolver::new(grid, Scheme::VolumeConserved, 1.0, 0.01, Advection::Upwind, threads);
+            assert!(solver.plane_sums().is_none(), "kept only when asked");
+            solver.keep_plane_sums();
+            let mut u = random_field(&grid, 17);
+            // a mean flow along z, so that every plane's sum is far from zero
+            u[2].iter_mut().for_each(|v| *v += 2.0);
+            let mut f = ForceDensity::from_fields(&grid, random_field(&grid, 19));
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| solver.step(&mut u, &mut f, 0.001));
+            let sums = solver.plane_sums().unwrap().to_vec();
+            assert_eq!(sums.len(), grid.nz);
+            for (k, s) in sums.iter().enumerate() {
+                let (mut want, mut scale) = (0.0, 0.0);
+                for i in 0..grid.nx {
+                    for j in 0..grid.ny {
+                        want += u[2][grid.index(i, j, k)];
+                        scale += u[2][grid.index(i, j, k)].abs();
+                    }
+                }
+                assert!(want.abs() > 0.1 * scale, "plane {k}: the sum should be of one sign ({want} of {scale})");
+                assert!(
+                    (s - want).abs() <= 1e-13 * scale,
+                    "{threads} threads, plane {k}: {s} from the spectrum, {want} over the nodes"
+                );
+            }
+            kept.push(sums);
+        }
+        assert!(kept[0].iter().zip(&kept[1]).all(|(a, b)| a.to_bits() == b.to_bits()), "the same on any thread count");
+    }
+}

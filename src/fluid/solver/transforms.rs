@@ -113,6 +113,7 @@ impl FluidSolver {
         let plane_len = nx * ny;
         let s = &self.symbols;
         let sp = Shared::each(&mut self.spec);
+        let modes = self.plane_sums.as_mut().filter(|_| division.is_some()).map(|p| Shared::new(&mut p.modes));
         let (fy, fx, iy, ix) = (&self.fft_y, &self.fft_x, &self.ifft_y, &self.ifft_x);
         each_worker(&mut self.scratch, |t, p| {
             for k in range(nzc, nparts, t) {
@@ -125,6 +126,10 @@ impl FluidSolver {
                 if let Some(d) = division {
                     let [sx, sy, sz] = planes;
                     project_plane(s, nx, ny, k, d, sx, sy, sz, &mut p.row);
+                    if let Some(m) = &modes {
+                        // SAFETY: kz planes are split between the parts
+                        unsafe { m.write(k, sz[0]) };
+                    }
                     planes = [sx, sy, sz];
                 }
                 if inverse {
@@ -322,7 +327,12 @@ fn forward_z(plan: &Option<Arc<dyn RealToComplex<f64>>>, line: &mut [f64], out: 
     }
 }
 
-fn inverse_z(plan: &Option<Arc<dyn ComplexToReal<f64>>>, spec: &mut [Complex64], out: &mut [f64], scratch: &mut [Complex64]) {
+pub(super) fn inverse_z(
+    plan: &Option<Arc<dyn ComplexToReal<f64>>>,
+    spec: &mut [Complex64],
+    out: &mut [f64],
+    scratch: &mut [Complex64],
+) {
     // As irfft does: the imaginary parts of the self-conjugate bins are dropped
     // (after the x/y inverses they are rounding, not exactly zero).
     spec[0].im = 0.0;
