@@ -2,7 +2,7 @@
 the free flow Q0 and the slope R_p of `paper_loop` at 4 Hz (a = 0.64 cm, d = 0.5)
 at grid resolutions 0.75, 1, 1.25 and 1.5 (`tubepump scene paper_loop --refine R`).
 
-    python3 scripts/results/resolution.py [--run] [--bin build/long/tubepump] [--bench]
+    python3 scripts/results/resolution.py [--run [--only 0.75,1,1.25]] [--bin build/long/tubepump] [--bench]
 
 Every run starts from rest and is measured over the same window, 3-5 s (the
 5-s pump curve's window, docs/results/pump_curve): the loop does not settle
@@ -56,8 +56,8 @@ def scene_file(binary, r):
     return path
 
 
-def run_all(binary):
-    for r in RES:
+def run_all(binary, only=None):
+    for r in (r for r in RES if only is None or r in only):
         scene = scene_file(binary, r)
         for dp in HEADS:
             subprocess.run([sys.executable, str(ROOT / "scripts" / "results" / "long_run.py"), "--name", name(r, dp),
@@ -220,6 +220,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--run", action="store_true")
     ap.add_argument("--bench", action="store_true")
+    ap.add_argument("--only", help="with --run: these resolutions only, comma separated (e.g. 0.75,1,1.25)")
     ap.add_argument("--bin", default=str(ROOT / "build" / "long" / "tubepump"))
     a = ap.parse_args()
     if a.run:
@@ -227,7 +228,12 @@ def main():
         OUT.mkdir(parents=True, exist_ok=True)
         lock = open(OUT / ".lock", "w")
         fcntl.flock(lock, fcntl.LOCK_EX)
-        run_all(a.bin)
+        only = None
+        if a.only:
+            only = {float(x) for x in a.only.split(",")}
+            if not only <= set(RES):
+                sys.exit(f"--only {a.only}: the study's resolutions are {', '.join(f'{r:g}' for r in RES)}")
+        run_all(a.bin, only)
     if a.bench:
         bench(a.bin)
     report()
