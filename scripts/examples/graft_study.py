@@ -17,6 +17,9 @@ heart period over --steps-per-beat, so the beats end on communication points.
 Beside them, the PI and backflow of the beat-averaged waveform (the pump's
 pulsation at its own frequency, not locked to the beat, averages out of it).
 Writes docs/coupling/graft.json, graft.md (the table) and graft.png (unless --out).
+`run_graft` is one run of the study for any pump (TubePump on any scene, with a
+warm start, or TubePumpMap.fmu, which has the same outputs) and heart rate:
+scripts/examples/graft_pumpmap.py runs it with both pumps.
 
     .venv/bin/python scripts/examples/graft_study.py [--freqs 0,1.2,2.45,4] [--beats-total 5] [--beats 3] [--steps-per-beat 80] [--scale 3.2e-4] [--C 0.01] [--R 20] [--out DIR]
 """
@@ -55,13 +58,13 @@ def per_beat(r, beats_from):
     return out
 
 
-def waveform(r, beats_from, n_phase):
+def waveform(r, beats_from, n_phase, hr=HR):
     """The beat-averaged waveform of the exchanged flow over the beats after beats_from,
     on the Windkessel's beat phase, in n_phase bins (one a communication step)."""
     t, q, phase = r["t"], r["Q"], r["beat_phase"]
     m = t > beats_from + 1e-9
     # a step's mean flow belongs to the middle of the step: its start phase plus half a step
-    mid = (phase[np.nonzero(m)[0] - 1] + 0.5 * np.diff(t)[np.nonzero(m)[0] - 1] * HR) % 1.0
+    mid = (phase[np.nonzero(m)[0] - 1] + 0.5 * np.diff(t)[np.nonzero(m)[0] - 1] * hr) % 1.0
     bins = np.minimum((mid * n_phase).astype(int), n_phase - 1)
     wave = np.array([q[m][bins == k].mean() for k in range(n_phase)])
     return (np.arange(n_phase) + 0.5) / n_phase, wave
@@ -88,6 +91,29 @@ def summary(beats, phase, wave):
     }
 
 
+def run_graft(p, f, hr=HR, beats_total=5, beats=3, steps_per_beat=80, scale=3.2e-4, C=0.01, R=20.0, windkessel=None):
+    """One run of the study with the pump `p` (a function of its start values
+    giving a cosim.Unit: cosim.pump or cosim.pump_map with their settings bound)
+    at forcing f and heart rate hr: its summary and its trace. Raises
+    cosim.Diverged (or Discarded) as the masters do."""
+    T = 1 / hr
+    H = T / steps_per_beat
+    t_end = beats_total * T
+    beats_from = t_end - beats * T
+    pump = p(frequency=f, metrics_period=T)
+    w = cosim.windkessel(C=C, R=R, source_scale=scale, heart_rate=hr, **(windkessel or {}))
+    try:
+        r = cosim.explicit(pump, w, H, t_end, record=["source_pressure", "beat_phase", "diastole_start"], record_pump=BEAT_OUTPUTS)
+    finally:
+        pump.free()
+        w.free()
+    m = summary(per_beat(r, beats_from), *waveform(r, beats_from, steps_per_beat, hr))
+    late = r["t"] > beats_from + 1e-9
+    m["mean_head"] = float(np.mean(r["dp"][late]))
+    m["head_range"] = [float(r["dp"].min()), float(r["dp"].max())]
+    return m, r
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--freqs", default="0,1.2,2.45,4")
@@ -106,14 +132,8 @@ def main():
     results = {"scale": a.scale, "C": a.C, "R": a.R, "H": H, "metrics_period": T, "t_end": t_end, "runs": {}}
     traces = {}
     for f in [float(x) for x in a.freqs.split(",")]:
-        p = cosim.pump(frequency=f, metrics_period=T)
-        w = cosim.windkessel(C=a.C, R=a.R, source_scale=a.scale, heart_rate=HR)
-        r = cosim.explicit(p, w, H, t_end, record=["source_pressure", "beat_phase", "diastole_start"], record_pump=BEAT_OUTPUTS)
-        p.free()
-        w.free()
-        beats = per_beat(r, beats_from)
-        m = summary(beats, *waveform(r, beats_from, a.steps_per_beat))
-        m["mean_head"] = float(np.mean(r["dp"][r["t"] > beats_from + 1e-9]))
+        m, r = run_graft(cosim.pump, f, HR, a.beats_total, a.beats, a.steps_per_beat, a.scale, a.C, a.R)
+        del m["head_range"]  # graft.json keeps its keys
         results["runs"][f"{f:g}"] = m
         traces[f] = r
         print(f"f = {f:g} Hz: {m['beats']} beats: mean {m['mean_mL_min']:.1f} mL/min (spread {m['beat_mean_spread_mL_min']:.1f}), PI {m['PI']:.2f}, backflow {m['backflow_pct']:.1f}%, reverse time {m['reverse_time_pct']:.1f}%, diastolic filling {m['diastolic_pct']:.1f}%; beat-averaged waveform PI {m['wave_PI']:.2f}, backflow {m['wave_backflow_pct']:.1f}%; mean head {m['mean_head']:.2f} dyne/cm2", flush=True)
