@@ -140,6 +140,10 @@ def plot(sweep, fs, path):
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
     for ax, (k, label, _) in zip(axes, INDICES[:2]):
         z = np.array([[np.nan if "refused" in sweep[key(f, hr)] else sweep[key(f, hr)][k] for f in fs] for hr in HEART_RATES])
+        if np.isnan(z).all():
+            ax.text(0.5, 0.5, "every cell refused:\na head outside the map's", ha="center", va="center", transform=ax.transAxes)
+            ax.set_title(f"TubePumpMap: {label}", fontsize=10)
+            continue
         if k == "PI":
             # PI = (max - min)/|mean| runs to hundreds where the beat's mean is near 0: |PI| on a log scale
             z, label, norm, cmap = np.abs(z), "|PI| (log scale)", LogNorm(vmin=max(np.nanmin(np.abs(z)), 0.1), vmax=np.nanmax(np.abs(z))), "magma"
