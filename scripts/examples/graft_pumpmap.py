@@ -19,8 +19,12 @@ the map's operating head p_a = R Q*, Q* = (Q0 + p_s/R_p)/(1 + R/R_p) with the
 source's mean p_s, so that both pumps start near their periodic state (a 0-D
 run beside a 3-D one takes the 3-D run's start); 4 beats, reported over the last
 2 (the plane: 12 beats, the last 8, for the 0-D pump costs nothing), H = the
-heart period / 80. A cell whose head leaves the map's heads is refused by the
-map FMU and marked so.
+heart period / 80. The 0-D pump runs with head_extrapolation = 20 dyne/cm2:
+where the map's heads are narrower than the study's (a map whose nodes ran at 0
+and 20 only), heads up to 20 beyond them are taken on the pump curve's line
+extended, which the 3-D curves at 1.2, 2.45 and 4 Hz support (straight over
+-20..40, docs/results.md 10) and the 3-D checks test; a cell that used it is
+starred, one whose head leaves even that is refused by the map FMU and marked so.
 
 Writes docs/pumpmap/graft_both.{json,md} (the side-by-side at 72 beats/min and
 f = 1.2, 2.45, 4 Hz), graft_sweep.{csv,md,png} (the plane, and the 3-D checks)
@@ -50,6 +54,7 @@ STATE = "states/paper_loop_t20.json.gz"
 SCALE, C, R = 1e-4, 0.2, 10.0
 BEATS_TOTAL, BEATS, STEPS = 4, 2, 80
 SWEEP_BEATS_TOTAL, SWEEP_BEATS = 12, 8
+HEAD_EXTRAPOLATION = 20.0
 SIDE_F = (1.2, 2.45, 4.0)
 SIDE_HR = 72
 HEART_RATES = (50, 60, 72, 84, 96, 108, 120)
@@ -82,7 +87,7 @@ def run(kind, m, f, bpm, beats_total=BEATS_TOTAL, beats=BEATS, p_a_start=None, m
     hr = bpm / 60.0
     p_a = operating_head(m, f) if p_a_start is None else p_a_start
     if kind == "map":
-        pump = lambda **v: cosim.pump_map(map=str(map_path), **v)
+        pump = lambda **v: cosim.pump_map(map=str(map_path), head_extrapolation=HEAD_EXTRAPOLATION, **v)
     else:
         pump = lambda **v: cosim.pump("paper_loop", initial_state=STATE, **v)
     t0, c0 = time.time(), time.process_time()
@@ -108,11 +113,13 @@ def sweep_frequencies(m):
     return sorted(f for f in out if nodes[0] <= f <= nodes[-1] and all(abs(f - g) > 0.05 or f == round(g, 6) for g in nodes))
 
 
-def fmt(r, k, spec):
-    return "refused" if "refused" in r else format(r[k], spec)
+def extrapolated(m, r):
+    """Whether the run's head left the map's heads (taken by head_extrapolation)."""
+    lo, hi = m["fit"]["heads"]
+    return "refused" not in r and (r["head_range"][0] < lo - 1e-9 or r["head_range"][1] > hi + 1e-9)
 
 
-def side_table(both):
+def side_table(both, m):
     lines = ["| pump f [Hz] | pump | " + " | ".join(label for _, label, _ in INDICES) + " | mean head [dyne/cm2] | head range | CPU s |",
              "|---|---|" + "---|" * len(INDICES) + "---|---|---|"]
     for f in SIDE_F:
@@ -124,7 +131,8 @@ def side_table(both):
                 why = "a head outside the map's" if "pressure_head" in r["refused"] else r["refused"]
                 lines.append(f"| {f:g} | {name} | refused: {why} |" + " |" * (len(INDICES) + 2))
             else:
-                lines.append(f"| {f:g} | {name} | " + " | ".join(format(r[k], spec) for k, _, spec in INDICES)
+                star = " *" if kind == "map" and extrapolated(m, r) else ""
+                lines.append(f"| {f:g} | {name}{star} | " + " | ".join(format(r[k], spec) for k, _, spec in INDICES)
                              + f" | {r['mean_head']:.2f} | {r['head_range'][0]:.1f} to {r['head_range'][1]:.1f} | {r['cpu_s']:.3g} |")
     return "\n".join(lines)
 
@@ -199,21 +207,23 @@ def main():
                                                      "beats_total": BEATS_TOTAL, "beats": BEATS, "steps_per_beat": STEPS, "runs": both}, indent=1) + "\n")
     with open(out / "graft_sweep.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["heart_rate_bpm", "f_Hz"] + [k for k, _, _ in INDICES] + ["mean_head", "head_min", "head_max", "refused"])
+        w.writerow(["heart_rate_bpm", "f_Hz"] + [k for k, _, _ in INDICES] + ["mean_head", "head_min", "head_max", "head_extrapolated", "refused"])
         for hr in HEART_RATES:
             for f in fs:
                 r = sweep[key(f, hr)]
                 if "refused" in r:
-                    w.writerow([hr, f] + [""] * (len(INDICES) + 3) + [r["refused"]])
+                    w.writerow([hr, f] + [""] * (len(INDICES) + 4) + [r["refused"]])
                 else:
-                    w.writerow([hr, f] + [f"{r[k]:.6g}" for k, _, _ in INDICES] + [f"{r['mean_head']:.6g}", f"{r['head_range'][0]:.6g}", f"{r['head_range'][1]:.6g}", ""])
-    side = side_table(both)
+                    w.writerow([hr, f] + [f"{r[k]:.6g}" for k, _, _ in INDICES]
+                               + [f"{r['mean_head']:.6g}", f"{r['head_range'][0]:.6g}", f"{r['head_range'][1]:.6g}", int(extrapolated(m, r)), ""])
+    side = side_table(both, m)
     (out / "graft_both.md").write_text(side + "\n")
     # the plane: mean flow / PI per cell
     grid = ["| heart rate [beats/min] \\ f [Hz] | " + " | ".join(f"{f:g}" for f in fs) + " |", "|---|" + "---|" * len(fs)]
     for hr in HEART_RATES:
         grid.append(f"| {hr} | " + " | ".join("refused" if "refused" in sweep[key(f, hr)] else
-                                               f"{sweep[key(f, hr)]['mean_mL_min']:.0f} / {sweep[key(f, hr)]['PI']:.1f}" for f in fs) + " |")
+                                               f"{sweep[key(f, hr)]['mean_mL_min']:.0f} / {sweep[key(f, hr)]['PI']:.1f}"
+                                               + (" *" if extrapolated(m, sweep[key(f, hr)]) else "") for f in fs) + " |")
     (out / "graft_sweep.md").write_text("\n".join(grid) + "\n")
     plot(sweep, fs, out / "graft_sweep.png")
     checks = ["| beats/min | f [Hz] | pump | " + " | ".join(label for _, label, _ in INDICES) + " | mean head | CPU s |",
@@ -225,8 +235,11 @@ def main():
             elif "refused" in r:
                 checks.append(f"| {hr} | {f:g} | {name} | refused |" + " |" * (len(INDICES) + 1))
             else:
-                checks.append(f"| {hr} | {f:g} | {name} | " + " | ".join(format(r[k], spec) for k, _, spec in INDICES) + f" | {r['mean_head']:.2f} | {r['cpu_s']:.3g} |")
+                star = " *" if kind == "map" and extrapolated(m, r) else ""
+                checks.append(f"| {hr} | {f:g} | {name}{star} | " + " | ".join(format(r[k], spec) for k, _, spec in INDICES)
+                              + f" | {r['mean_head']:.2f} | {r['cpu_s']:.3g} |")
     refused = [k for k, r in sweep.items() if "refused" in r]
+    starred = [k for k, r in sweep.items() if extrapolated(m, r)]
     cpu_3d = sum(r.get("cpu_s", 0.0) for r in three_d.values())
     loads = [r["load"] for r in three_d.values() if "load" in r]
     block = [
@@ -234,7 +247,8 @@ def main():
         f"source scale {SCALE:g} (mean {source_mean():.1f} dyne/cm2), C = {C:g}, R = {R:g}, {BEATS_TOTAL} beats, the last {BEATS} reported. "
         f"The 3-D runs: {len(three_d)} of {len(wanted)}, {cpu_3d / 60:.1f} CPU-minutes on one thread"
         + (f" (load {min(loads):.1f}-{max(loads):.1f} on the shared 2-core host, background jobs running)" if loads else "")
-        + f"; the 0-D sweep: {len(sweep)} cells in {sweep_cpu:.1f} CPU-s.",
+        + f"; the 0-D sweep: {len(sweep)} cells in {sweep_cpu:.1f} CPU-s. The 0-D pump runs with head_extrapolation = {HEAD_EXTRAPOLATION:g} "
+        f"dyne/cm2; a * marks a run whose head left the map's heads ({len(starred)} of the plane's cells).",
         "",
         f"**Both pumps at {SIDE_HR} beats/min** (per-beat indices from each FMU's own `cycle_*` outputs):",
         "",

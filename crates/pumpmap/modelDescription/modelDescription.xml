@@ -18,7 +18,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="TubePumpMap"
-  guid="{8f4c2d61-93ab-4e7a-b1d5-2c6e0a9f7b39}"
+  guid="{3b7e9a14-52c8-4f06-9d2e-7a1c5e8b40f2}"
   description="0-D valveless (Liebau) pump in a sealed loop, calibrated from the 3-D TubePump: a pump map (free flow Q0, internal resistance R_p and flow waveform over frequency, amplitude and duty) played back through the loop's inertance, integrated exactly over each communication step. Inputs outside the map are refused with its bounds, never extrapolated."
   author="tubepump developers"
   version="0.1.0"
@@ -199,6 +199,11 @@
     <ScalarVariable name="inertance_used" valueReference="309" causality="calculatedParameter" variability="fixed" initial="calculated"
       description="The inertance L in use (the parameter, or the map's)">
       <Real unit="g/cm4"/>
+    </ScalarVariable>
+    <!-- 34: a parameter added after the calculated ones, so that no index above moves -->
+    <ScalarVariable name="head_extrapolation" valueReference="203" causality="parameter" variability="fixed" initial="exact"
+      description="How far beyond the map's heads (head_min, head_max) pressure_head is taken, on the straight pump curve Qbar = Q0 - dp/R_p extended, the waveform held: 0 (the default) refuses every head outside them; a user who sets it takes the extrapolation's error, which the map does not measure (logged at initialization)">
+      <Real unit="dyne/cm2" displayUnit="mmHg" start="0" min="0" max="1000"/>
     </ScalarVariable>
   </ModelVariables>
 

@@ -339,9 +339,33 @@ impl Map {
     /// Ok when the value lies in the map; otherwise the message naming the
     /// variable, the value and the map's range.
     pub fn check(&self, input: Input, x: f64) -> Result<(), String> {
+        self.check_extended(input, x, 0.0)
+    }
+
+    /// As `check`, with the heads taken `head_extrapolation` (>= 0) beyond the
+    /// map's on either side (the pump curve's line extended, which the user asked
+    /// for); the other inputs are never extended.
+    pub fn check_extended(&self, input: Input, x: f64, head_extrapolation: f64) -> Result<(), String> {
         let b = self.bounds(input);
         if b.contains(x) {
             return Ok(());
+        }
+        if input == Input::Head && head_extrapolation > 0.0 {
+            let wide = Bounds { lo: b.lo - head_extrapolation, hi: b.hi + head_extrapolation };
+            if wide.contains(x) {
+                return Ok(());
+            }
+            return Err(format!(
+                "invalid value {x} for `{}`: outside the pump map of `{}` and its extrapolation, allowed {} to {}{} (the map's heads {} to {} and head_extrapolation = {} beyond them)",
+                input.name(),
+                self.scene,
+                wide.lo,
+                wide.hi,
+                input.unit(),
+                b.lo,
+                b.hi,
+                head_extrapolation
+            ));
         }
         let range = if b.lo == b.hi { format!("exactly {}", b.lo) } else { format!("{} to {}", b.lo, b.hi) };
         Err(format!(

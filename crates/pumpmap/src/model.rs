@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use fmi2_layer::text::num;
-use fmi2_layer::{Capabilities, FmiModel, Logger, ModelError, Phase, Value, Variable};
+use fmi2_layer::{Capabilities, FmiModel, Logger, ModelError, Phase, Status, Value, Variable};
 
 use crate::map::{Input, Map, Node};
 use crate::ode::{self, Coefficients, MAX_HARMONICS};
@@ -198,7 +198,7 @@ fn read_map(spec: &str, resources: Option<&PathBuf>) -> Result<Map, ModelError> 
 fn check_inputs(map: &Map, v: &Values) -> Result<(), String> {
     for (var, input) in INPUTS {
         if let Some(Value::Real(x)) = v.get(var) {
-            map.check(input, x)?;
+            map.check_extended(input, x, v.head_extrapolation)?;
         }
     }
     Ok(())
@@ -406,6 +406,19 @@ impl FmiModel for PumpMap {
             num(node.r_p),
             num(c.tau)
         ));
+        if self.values.head_extrapolation > 0.0 {
+            log.status(
+                Status::Warning,
+                &format!(
+                    "head_extrapolation = {}: heads {} to {} dyne/cm2 are taken on the pump curve's line extended beyond the map's {} to {}, the waveform held; the map does not measure that extrapolation's error",
+                    num(self.values.head_extrapolation),
+                    num(map.head.lo - self.values.head_extrapolation),
+                    num(map.head.hi + self.values.head_extrapolation),
+                    num(map.head.lo),
+                    num(map.head.hi)
+                ),
+            );
+        }
         Ok(())
     }
 
@@ -442,7 +455,8 @@ impl FmiModel for PumpMap {
             for (index, value) in items {
                 match (INPUTS.iter().position(|(var, _)| *var as usize == *index), value) {
                     (Some(k), Value::Real(x)) => {
-                        map.check(INPUTS[k].1, *x).map_err(|e| ModelError::discard(format!("{e}; not applied")))?;
+                        map.check_extended(INPUTS[k].1, *x, self.values.head_extrapolation)
+                            .map_err(|e| ModelError::discard(format!("{e}; not applied")))?;
                         inputs[k] = *x;
                     }
                     _ => all_inputs = false,

@@ -119,6 +119,48 @@ fn inputs_outside_the_map_are_discarded_and_change_nothing() {
 }
 
 #[test]
+fn head_extrapolation_takes_heads_that_far_beyond_the_map_on_the_curves_line_and_no_further() {
+    let log = Logger::silent();
+    let mut m = PumpMap::instantiate(None);
+    let items = [
+        (Var::Map as usize, Value::String(MAP.into())),
+        (Var::HeadExtrapolation as usize, Value::Real(10.0)),
+        (Var::PressureHead as usize, Value::Real(-8.0)),
+    ];
+    m.set(&items, Phase::Setup, &log).unwrap();
+    m.setup_experiment(0.0, None, &log).unwrap();
+    m.exit_initialization(&log).unwrap();
+    // the map's heads are 0 to 20: -8 (at the start) and 29 are taken, on Q0 - dp/R_p
+    run(&mut m, &log, 0.01, 100);
+    let got = real(&mut m, Var::CycleLoopFlow, &log);
+    assert!((got - (2.2 + 8.0 / 18.7)).abs() < 1e-9, "{got}");
+    m.set(&[(Var::PressureHead as usize, Value::Real(29.0))], Phase::Running, &log).unwrap();
+    // the change of head decays with L/R_p = 0.107 s: 3 s leave 1e-11 of it
+    run(&mut m, &log, 0.01, 300);
+    let got = real(&mut m, Var::CycleLoopFlow, &log);
+    assert!((got - (2.2 - 29.0 / 18.7)).abs() < 1e-9, "{got}");
+    // 10.5 beyond is refused, naming both ranges; the calculated bounds stay the map's
+    let e = m.set(&[(Var::PressureHead as usize, Value::Real(30.5))], Phase::Running, &log).unwrap_err();
+    assert_eq!(e.status, fmi2_layer::Status::Discard);
+    assert!(
+        e.message.contains("allowed -10 to 30 dyne/cm2")
+            && e.message.contains("the map's heads 0 to 20 and head_extrapolation = 10"),
+        "{}",
+        e.message
+    );
+    assert_eq!((real(&mut m, Var::HeadMin, &log), real(&mut m, Var::HeadMax, &log)), (0.0, 20.0));
+    // the frequency is never extended
+    let e = m.set(&[(Var::Frequency as usize, Value::Real(6.5))], Phase::Running, &log).unwrap_err();
+    assert!(e.message.contains("allowed 2 to 6 Hz"), "{}", e.message);
+    // without it, -8 is refused at the end of initialization
+    let mut m = PumpMap::instantiate(None);
+    m.set(&[(Var::Map as usize, Value::String(MAP.into())), (Var::PressureHead as usize, Value::Real(-8.0))], Phase::Setup, &log)
+        .unwrap();
+    let e = m.exit_initialization(&log).unwrap_err();
+    assert!(e.message.contains("allowed 0 to 20 dyne/cm2 (the map is never extrapolated)"), "{}", e.message);
+}
+
+#[test]
 fn the_directional_derivative_is_that_of_the_step() {
     let (mut m, log) = model(4.0, 10.0);
     run(&mut m, &log, 0.01, 37);
