@@ -5,34 +5,17 @@
 //!
 //!     cargo run --release --example fmu_overhead [rounds]
 use fmi_sys::fmi2::*;
-use std::ffi::CString;
 use std::time::Instant;
 use tubepump::fmi::export::*;
+use tubepump::model::in_process::instance;
 use tubepump::{Scene, Simulation};
 
 fn main() {
     let rounds: usize = std::env::args().nth(1).map_or(200, |s| s.parse().unwrap());
-    let name = CString::new("overhead").unwrap();
-    let guid = CString::new(tubepump::model::table::GUID).unwrap();
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let (scene_vr, threads_vr) = (100u32, 110u32);
-    let scene = CString::new("fast").unwrap();
     let outputs: Vec<u32> = (10..=31).collect();
     let mut values = vec![0.0; outputs.len()];
     unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetString(c, &scene_vr, 1, &scene.as_ptr()), fmi2Status_fmi2OK);
-        assert_eq!(fmi2SetInteger(c, &threads_vr, 1, &1), fmi2Status_fmi2OK);
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);
+        let c = instance("fast", "fast").unwrap();
         let mut sim = Simulation::new(Scene { threads: 1, ..Scene::fast() }).unwrap();
         let (mut fmu, mut core) = (Vec::new(), Vec::new());
         let h = 0.04;

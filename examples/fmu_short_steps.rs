@@ -11,37 +11,12 @@
 //! `only` = core, fmu or fmu_read runs that one alone (for callgrind) and prints
 //! nothing but its checksum.
 use fmi_sys::fmi2::*;
-use std::ffi::CString;
 use std::time::Instant;
 use tubepump::fmi::export::*;
 use tubepump::fmi::{Causality, VarType};
+use tubepump::model::in_process::instance;
 use tubepump::model::table::VARIABLES;
 use tubepump::{Scene, Simulation};
-
-/// An FMU instance of `scene` on one thread, initialized at t = 0.
-unsafe fn instance(scene: &str) -> fmi2Component {
-    let name = CString::new("short_steps").unwrap();
-    let guid = CString::new(tubepump::model::table::GUID).unwrap();
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let vr = |n: &str| VARIABLES.iter().find(|v| v.name == n).unwrap().value_reference;
-    let scene = CString::new(scene).unwrap();
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetString(c, &vr("scene"), 1, &scene.as_ptr()), fmi2Status_fmi2OK);
-        assert_eq!(fmi2SetInteger(c, &vr("threads"), 1, &1), fmi2Status_fmi2OK);
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);
-        c
-    }
-}
 
 fn min(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::INFINITY, f64::min)
@@ -80,7 +55,7 @@ fn main() {
         let dt = scene.dt;
         let grid = [scene.nx, scene.ny, scene.nz];
         let mut sim = Simulation::new(Scene { threads: 1, ..scene }).unwrap();
-        let (plain, read) = unsafe { (instance(name), instance(name)) };
+        let (plain, read) = unsafe { (instance(name, name).unwrap(), instance(name, name).unwrap()) };
         let (mut t_plain, mut t_read) = (0.0, 0.0);
         let mut times = [Vec::new(), Vec::new(), Vec::new()];
         let mut sink = 0.0;

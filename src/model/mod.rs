@@ -30,6 +30,7 @@ use crate::Simulation;
 
 #[cfg(test)]
 mod beat_tests;
+pub mod in_process;
 mod outputs;
 mod scene;
 mod settings;

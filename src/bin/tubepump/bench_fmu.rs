@@ -6,12 +6,11 @@
 //! alike. Run in a child process of its own (`tubepump bench-fmu`, hidden).
 
 use clap::Args;
-use fmi_sys::fmi2::*;
 use serde::{Deserialize, Serialize};
-use std::ffi::CString;
 use std::time::Instant;
 use tubepump::fmi::export::*;
 use tubepump::fmi::{Causality, VarType};
+use tubepump::model::in_process::{instance, ok, vr};
 use tubepump::model::table::VARIABLES;
 use tubepump::{Scene, Simulation};
 
@@ -45,58 +44,6 @@ pub struct FmuResult {
 /// The smallest value (`None` if empty).
 pub fn min(xs: &[f64]) -> Option<f64> {
     xs.iter().copied().reduce(f64::min)
-}
-
-fn vr(name: &str) -> Result<u32, String> {
-    VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .map(|v| v.value_reference)
-        .ok_or_else(|| format!("the FMU has no variable `{name}`"))
-}
-
-fn ok(status: fmi2Status, call: &str, scene: &str) -> Result<(), String> {
-    if status == fmi2Status_fmi2OK {
-        Ok(())
-    } else {
-        Err(format!("{call} returned status {status} on scene {scene}"))
-    }
-}
-
-/// An FMU instance of `scene` (inline JSON) on one thread, initialized at t = 0.
-/// It is freed by the caller.
-unsafe fn instance(name: &str, scene_json: &str) -> Result<fmi2Component, String> {
-    let instance_name = CString::new("bench").expect("no NUL");
-    let guid = CString::new(tubepump::model::table::GUID).expect("no NUL");
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let scene = CString::new(scene_json).map_err(|_| "the scene's JSON holds a NUL".to_string())?;
-    let (scene_vr, threads_vr) = (vr("scene")?, vr("threads")?);
-    unsafe {
-        let c = fmi2Instantiate(instance_name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        if c.is_null() {
-            return Err("fmi2Instantiate returned NULL".into());
-        }
-        let steps = || -> Result<(), String> {
-            ok(fmi2SetString(c, &scene_vr, 1, &scene.as_ptr()), "fmi2SetString(scene)", name)?;
-            ok(fmi2SetInteger(c, &threads_vr, 1, &1), "fmi2SetInteger(threads)", name)?;
-            ok(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment", name)?;
-            ok(fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode", name)?;
-            ok(fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode", name)
-        };
-        match steps() {
-            Ok(()) => Ok(c),
-            Err(e) => {
-                fmi2FreeInstance(c);
-                Err(e)
-            }
-        }
-    }
 }
 
 /// The measurement of one scene (see the module's doc).
