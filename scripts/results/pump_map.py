@@ -474,7 +474,8 @@ def runtime_table(m, warm=WARM, resolution=RESOLUTION, runtime_0d=RUNTIME_0D):
     second and its error in the cycle-mean flow, with what that error is against."""
     e = m["errors"]
     out = ["Error against run time (the error of the cycle-mean flow, cm3/s; a 3-D resolution's against the finest complete "
-           "one, the 0-D pump's against the 3-D at resolution 1, the map's):", "",
+           "one, on scripts/results/resolution.py's protocol (from rest, the window 3-5 s, 4 Hz, heads 0 and 20); the 0-D "
+           "pump's against the 3-D at resolution 1 on the map's (warm from 20 s)):", "",
            "| model | wall per simulated s [s] | measured how | error [cm3/s] | against |",
            "|---|---|---|---|---|"]
     if runtime_0d.exists():
