@@ -168,6 +168,22 @@ def test_inputs_outside_the_map_are_refused_with_its_bounds(pump):
     expect(t, ERROR, t.fmu.exitInitializationMode, says=["`frequency`", f"allowed {f_lo:g} to {f_hi:g} Hz"])
 
 
+def test_head_extrapolation_is_asked_for_by_name_and_logged(pump):
+    # heads 0 to 20 in the map; head_extrapolation = 10 takes -5 on the pump
+    # curve's line, with a warning at initialization, and still refuses -10.5
+    m = json.loads(TEST_MAP.read_text())
+    node = next(n for n in m["fit"]["line"] if n["f"] == 4.0)
+    s = pump()
+    s.initialize(map=TEST_MAP.read_text(), head_extrapolation=10.0, pressure_head=-5.0)
+    warnings = [msg for status, _, msg in s.messages if status == 1]
+    assert any("head_extrapolation = 10" in w and "-10 to 30" in w for w in warnings), s.messages
+    while s.get("cycles") < 2:
+        s.step(1.0 / 64)
+    assert abs(s.get("cycle_loop_flow") - (node["Q0"] + 5.0 / node["R_p"])) < 1e-9
+    expect(s, DISCARD, s.fmu.setReal, [s.vr["pressure_head"]], [-10.5], says=["allowed -10 to 30 dyne/cm2", "head_extrapolation = 10"])
+    assert (s.get("head_min"), s.get("head_max")) == tuple(m["fit"]["heads"])
+
+
 def test_a_bad_map_is_refused_with_the_reason(pump, tmp_path):
     s = pump()
     s.fmu.setupExperiment(startTime=0.0)
