@@ -11,8 +11,11 @@ cd "$(dirname "$0")/../.."
 BIN=${1:-build/long/tubepump}
 SC=docs/results/long/grid10/scenes
 mkdir -p "$SC"
-for spec in 1:0.004 2:0.001 4:0.00025; do
-    r=${spec%%:*}; dt=${spec#*:}
+# r:dt:every (a row every 0.02, 0.01, 0.005 s: whole cycles of 4 Hz land on
+# rows where the steps allow; 0.25 s is 62.5 steps of 0.004 s, so on the
+# coarsest grid every second cycle does)
+for spec in 1:0.004:5 2:0.001:10 4:0.00025:20; do
+    IFS=: read -r r dt every <<< "$spec"
     f="$SC/fast_r$r.json"
     if [[ ! -f $f ]]; then
         "$BIN" scene fast --set f=4 --refine "$r" \
@@ -20,5 +23,5 @@ for spec in 1:0.004 2:0.001 4:0.00025; do
         mv "$f.tmp" "$f"
     fi
     python3 scripts/results/long_run.py --name "grid10/fast_r$r" --scene "$f" --chunk 0.5 --t-end 2.5 \
-        --every 10 --bin "$BIN"
+        --every "$every" --bin "$BIN"
 done
