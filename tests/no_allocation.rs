@@ -155,3 +155,45 @@ fn fmu_steps_at_h_equal_dt_and_output_reads_allocate_nothing() {
         assert_eq!(after - before, 0, "{name}: {} allocations in 5 steps at H = dt with their outputs read", after - before);
     }
 }
+
+/// The same through the exported C functions, as a master calls them at every
+/// communication step: fmi2SetReal of the head, fmi2DoStep at H = dt and one
+/// fmi2GetReal of every Real output (the layer keeps what a call gathers in
+/// the instance's buffers).
+#[test]
+fn c_abi_communication_steps_allocate_nothing() {
+    use fmi_sys::fmi2::*;
+    use tubepump::fmi::export::*;
+    use tubepump::fmi::{Causality, VarType};
+    use tubepump::model::in_process::{instance, vr};
+    use tubepump::model::table::VARIABLES;
+    let _turn = one_at_a_time();
+    let outputs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.value_reference)
+        .collect();
+    let head = vr("pressure_head").unwrap();
+    let dt = Scene::fast_loop().dt;
+    let mut values = vec![0.0; outputs.len()];
+    unsafe {
+        let c = instance("fast_loop", "fast_loop").unwrap();
+        let mut t = 0.0;
+        let mut step = |k: usize| {
+            let dp = 5.0 + k as f64;
+            assert_eq!(fmi2SetReal(c, &head, 1, &dp), fmi2Status_fmi2OK);
+            assert_eq!(fmi2DoStep(c, t, dt, 1), fmi2Status_fmi2OK);
+            assert_eq!(fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()), fmi2Status_fmi2OK);
+            t += dt;
+        };
+        step(0);
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for k in 1..6 {
+            step(k);
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        fmi2FreeInstance(c);
+        assert!(values.iter().all(|v| v.is_finite()));
+        assert_eq!(after - before, 0, "fast_loop: {} allocations in 5 communication steps through the C ABI", after - before);
+    }
+}

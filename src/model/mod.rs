@@ -80,6 +80,9 @@ pub struct TubePump {
     time: f64,
     run: Option<Run>,
     last: LastStep,
+    /// The values a set call replaced, to put back if a later one of the same
+    /// call is refused (kept between calls: a set allocates nothing).
+    undo: Vec<(Var, Value)>,
 }
 
 impl TubePump {
@@ -170,7 +173,15 @@ impl FmiModel for TubePump {
     }
 
     fn instantiate(resources: Option<PathBuf>) -> Self {
-        TubePump { resources, settings: Settings::start(), start_time: 0.0, time: 0.0, run: None, last: LastStep::default() }
+        TubePump {
+            resources,
+            settings: Settings::start(),
+            start_time: 0.0,
+            time: 0.0,
+            run: None,
+            last: LastStep::default(),
+            undo: Vec::new(),
+        }
     }
 
     fn setup_experiment(&mut self, start_time: f64, _stop_time: Option<f64>, _log: &Logger) -> Result<(), ModelError> {
@@ -196,11 +207,15 @@ impl FmiModel for TubePump {
     }
 
     fn set(&mut self, items: &[(usize, Value)], phase: Phase, _log: &Logger) -> Result<(), ModelError> {
-        let before = self.settings.clone();
+        let user_set_before = self.settings.user_set;
+        self.undo.clear();
         for (index, value) in items {
             let result =
                 Var::from_index(*index).ok_or_else(|| ModelError::error(format!("no variable {index}"))).and_then(|var| {
                     check_setting(var, value, self.resources.as_deref())?;
+                    if let Some(old) = self.settings.values.get(var) {
+                        self.undo.push((var, old));
+                    }
                     self.settings.values.store(var, value.clone()).map_err(ModelError::error)?;
                     self.settings.user_set.add(var);
                     // After initialization an input must fit the scene in use (the
@@ -216,7 +231,10 @@ impl FmiModel for TubePump {
                 });
             if let Err(e) = result {
                 // All or nothing: the instance keeps the values it had.
-                self.settings = before;
+                while let Some((var, old)) = self.undo.pop() {
+                    let _ = self.settings.values.store(var, old);
+                }
+                self.settings.user_set = user_set_before;
                 return Err(ModelError { message: format!("{}; nothing applied", e.message), ..e });
             }
         }

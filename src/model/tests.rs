@@ -118,12 +118,13 @@ fn parameters_set_by_the_user_override_the_scene() {
 fn refused_values_change_nothing_and_say_why() {
     let log = Logger::silent();
     let mut m = TubePump::instantiate(None);
-    let before = m.values().clone();
+    let (before, user_set) = (m.values().clone(), m.settings().user_set);
     let e = m
         .set(&[(Var::Frequency as usize, Value::Real(1.0)), (Var::Duty as usize, Value::Real(0.0))], Phase::Setup, &log)
         .unwrap_err();
     assert!(e.message.contains("`duty`") && e.message.contains("above 0"), "{}", e.message);
     assert_eq!(m.values(), &before, "all or nothing");
+    assert_eq!(m.settings().user_set, user_set, "nor marked as set");
     let e = m.set(&[(Var::Scheme as usize, Value::String("fancy".into()))], Phase::Setup, &log).unwrap_err();
     assert!(e.message.contains("fancy") && e.message.contains("typical"), "{}", e.message);
     let e = m.set(&[(Var::Scene as usize, Value::String("nowhere".into()))], Phase::Setup, &log).unwrap_err();

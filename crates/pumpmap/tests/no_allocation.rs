@@ -1,10 +1,9 @@
 //! What a master calls at every communication step of TubePumpMap.fmu allocates
-//! nothing in the model once the instance is initialized: fmi2DoStep through the
-//! exported C function, and the model's side of fmi2SetReal of the head,
-//! fmi2GetReal of every Real output and fmi2GetDirectionalDerivative. (The
-//! generic layer's get and set functions gather the value references of a call
-//! into a vector first, one or two small allocations a call, shared with every
-//! FMU of the layer: not counted here.) This test binary counts heap allocations.
+//! nothing once the instance is initialized: fmi2SetReal of the head,
+//! fmi2DoStep, fmi2GetReal of every Real output and fmi2GetDirectionalDerivative
+//! through the exported C functions (the generic layer keeps what a call
+//! gathers in the instance's buffers), and the model's side of each alone.
+//! This test binary counts heap allocations.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::CString;
@@ -55,19 +54,19 @@ fn count() -> usize {
 
 /// The master's calls of one communication step of length `h` at head `dp`
 /// through the C functions; returns the sum of what it read (kept, so that
-/// nothing is optimized away) and the allocations of fmi2DoStep.
+/// nothing is optimized away) and the allocations of the four calls.
 unsafe fn communication_step(c: fmi2Component, t: f64, h: f64, dp: f64, outputs: &[u32]) -> (f64, usize) {
     let head = vr(Var::PressureHead);
     let flow = vr(Var::StepLoopFlow);
+    let mut values = [0.0; 64];
+    let (mut d, seed) = (0.0, 1.0);
     unsafe {
-        assert_eq!(fmi2SetReal(c, &head, 1, &dp), fmi2Status_fmi2OK);
         let before = count();
+        assert_eq!(fmi2SetReal(c, &head, 1, &dp), fmi2Status_fmi2OK);
         assert_eq!(fmi2DoStep(c, t, h, 1), fmi2Status_fmi2OK);
-        let in_step = count() - before;
-        let mut values = [0.0; 64];
         assert_eq!(fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()), fmi2Status_fmi2OK);
-        let (mut d, seed) = (0.0, 1.0);
         assert_eq!(fmi2GetDirectionalDerivative(c, &flow, 1, &head, 1, &seed, &mut d), fmi2Status_fmi2OK);
+        let in_step = count() - before;
         (values.iter().sum::<f64>() + d, in_step)
     }
 }
@@ -86,7 +85,7 @@ fn real_outputs() -> Vec<usize> {
 const CASES: [(f64, f64); 3] = [(0.0, 0.01), (0.0, 1.0 / 64.0), (0.8333, 0.0104)];
 
 #[test]
-fn c_abi_do_step_calls_allocate_nothing() {
+fn c_abi_communication_step_allocates_nothing() {
     let _turn = one_at_a_time();
     let map = CString::new(map_path()).unwrap();
     let outputs: Vec<u32> = real_outputs().iter().map(|&i| VARIABLES[i].value_reference).collect();
@@ -130,7 +129,7 @@ fn c_abi_do_step_calls_allocate_nothing() {
             fmi2FreeInstance(c);
             assert_eq!(
                 allocations, 0,
-                "metrics_period {metrics_period}, h {h}: {allocations} allocations in {n} calls of fmi2DoStep"
+                "metrics_period {metrics_period}, h {h}: {allocations} allocations in {n} communication steps (set, step, get, derivative)"
             );
         }
     }

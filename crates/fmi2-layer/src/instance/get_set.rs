@@ -5,7 +5,7 @@ use std::ffi::CString;
 
 use fmi_sys::fmi2::*;
 
-use super::{c_text, entry, phase_of, report, Instance, MASK_GET, MASK_SET};
+use super::{c_text, entry, phase_of, report, Buffers, Instance, MASK_GET, MASK_SET};
 use crate::variables::{Causality, VarType, Variability};
 use crate::{FmiModel, Phase, Status, Value};
 
@@ -24,6 +24,8 @@ pub trait CType {
     /// A model value as a C value; strings are kept in `keep` (they must stay
     /// valid until the next fmi2GetString).
     fn write(v: Value, keep: &mut Vec<CString>) -> Option<Self::C>;
+    /// The instance's buffer of this type's values.
+    fn buffer(b: &mut Buffers) -> &mut Vec<Self::C>;
 }
 
 pub struct Real;
@@ -46,6 +48,9 @@ impl CType for Real {
             None
         }
     }
+    fn buffer(b: &mut Buffers) -> &mut Vec<Self::C> {
+        &mut b.reals
+    }
 }
 
 impl CType for Integer {
@@ -62,6 +67,9 @@ impl CType for Integer {
         } else {
             None
         }
+    }
+    fn buffer(b: &mut Buffers) -> &mut Vec<Self::C> {
+        &mut b.ints
     }
 }
 
@@ -81,6 +89,9 @@ impl CType for Boolean {
             None
         }
     }
+    fn buffer(b: &mut Buffers) -> &mut Vec<Self::C> {
+        &mut b.ints
+    }
 }
 
 impl CType for Text {
@@ -98,6 +109,9 @@ impl CType for Text {
         let p = c.as_ptr();
         keep.push(c);
         Some(p)
+    }
+    fn buffer(b: &mut Buffers) -> &mut Vec<Self::C> {
+        &mut b.strings
     }
 }
 
@@ -125,7 +139,8 @@ pub unsafe fn get<M: FmiModel, T: CType>(
                 return Status::Error;
             }
             let vrs = if nvr == 0 { &[][..] } else { std::slice::from_raw_parts(vr, nvr) };
-            let mut out = Vec::with_capacity(nvr);
+            let mut out = std::mem::take(T::buffer(&mut inst.buffers));
+            out.clear();
             let mut keep = Vec::new();
             for &r in vrs {
                 let Some(index) = find::<M>(T::TYPE, r) else {
@@ -144,9 +159,10 @@ pub unsafe fn get<M: FmiModel, T: CType>(
                     Err(e) => return report(&inst.logger, fname, e),
                 }
             }
-            for (i, x) in out.into_iter().enumerate() {
-                *value.add(i) = x;
+            for (i, x) in out.iter().enumerate() {
+                *value.add(i) = *x;
             }
+            *T::buffer(&mut inst.buffers) = out;
             if T::TYPE == VarType::String {
                 inst.strings = keep;
             }
@@ -181,7 +197,8 @@ pub unsafe fn set<M: FmiModel, T: CType>(
                 return Status::Ok;
             }
             let vrs = std::slice::from_raw_parts(vr, nvr);
-            let mut values = Vec::with_capacity(nvr);
+            let mut values = std::mem::take(&mut inst.buffers.values);
+            values.clear();
             for (i, &x) in std::slice::from_raw_parts(value, nvr).iter().enumerate() {
                 match T::read(x) {
                     Ok(v) => values.push(v),
@@ -191,7 +208,9 @@ pub unsafe fn set<M: FmiModel, T: CType>(
                     }
                 }
             }
-            set_values(inst, fname, T::TYPE, vrs, values)
+            let status = set_values(inst, fname, T::TYPE, vrs, &mut values);
+            inst.buffers.values = values;
+            status
         })
     }
 }
@@ -202,11 +221,12 @@ fn set_values<M: FmiModel>(
     fname: &str,
     ty: VarType,
     vrs: &[fmi2ValueReference],
-    values: Vec<Value>,
+    values: &mut Vec<Value>,
 ) -> Status {
     let phase = phase_of(inst.mode);
-    let mut items = Vec::with_capacity(vrs.len());
-    for (&vr, value) in vrs.iter().zip(values) {
+    let mut items = std::mem::take(&mut inst.buffers.items);
+    items.clear();
+    for (&vr, value) in vrs.iter().zip(values.drain(..)) {
         let Some(index) = find::<M>(ty, vr) else {
             inst.logger.error(&format!("{fname}: unknown value reference {vr}: no {} variable has it", ty.name()));
             return Status::Error;
@@ -245,8 +265,11 @@ fn set_values<M: FmiModel>(
         }
         items.push((index, value));
     }
-    match inst.model.set(&items, phase, &inst.logger) {
+    let status = match inst.model.set(&items, phase, &inst.logger) {
         Ok(()) => Status::Ok,
         Err(e) => report(&inst.logger, fname, e),
-    }
+    };
+    items.clear();
+    inst.buffers.items = items;
+    status
 }

@@ -6,7 +6,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
 
-use super::{c_str, c_text, entry, report, Instance, Mode};
+use super::{c_str, c_text, entry, report, Buffers, Instance, Mode};
 use super::{
     MASK_ENTER_INITIALIZATION_MODE, MASK_EXIT_INITIALIZATION_MODE, MASK_RESET, MASK_SETUP_EXPERIMENT, MASK_SET_DEBUG_LOGGING,
     MASK_TERMINATE,
@@ -127,6 +127,7 @@ pub unsafe fn instantiate<M: FmiModel>(
             resources,
             last_successful_time: 0.0,
             strings: Vec::new(),
+            buffers: Buffers::default(),
         });
         Box::into_raw(inst) as fmi2Component
     }));

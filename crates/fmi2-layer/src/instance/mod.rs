@@ -19,7 +19,7 @@ use fmi_sys::fmi2::*;
 
 use crate::logger::Logger;
 use crate::text::short;
-use crate::{FmiModel, ModelError, Status};
+use crate::{FmiModel, ModelError, Status, Value};
 
 mod fmu_state;
 mod get_set;
@@ -49,6 +49,23 @@ pub struct Instance<M: FmiModel> {
     last_successful_time: f64,
     /// What the last fmi2GetString handed out (valid until the next call).
     strings: Vec<CString>,
+    /// What the get, set and derivative calls gather before they answer, kept
+    /// so that a call after the first allocates nothing (a master calls them
+    /// every communication step).
+    buffers: Buffers,
+}
+
+/// The reusable buffers of an [`Instance`]'s calls (cleared, never shrunk).
+#[derive(Default)]
+pub struct Buffers {
+    pub reals: Vec<fmi2Real>,
+    /// fmi2Integer and fmi2Boolean (both C ints)
+    pub ints: Vec<fmi2Integer>,
+    pub strings: Vec<fmi2String>,
+    pub values: Vec<Value>,
+    pub items: Vec<(usize, Value)>,
+    pub unknown: Vec<usize>,
+    pub known: Vec<usize>,
 }
 
 fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {

@@ -43,36 +43,38 @@ pub unsafe fn get_directional_derivative<M: FmiModel>(
                 return Status::Error;
             }
             let refs = |p: *const fmi2ValueReference, n: usize| if n == 0 { &[][..] } else { std::slice::from_raw_parts(p, n) };
-            let lookup = |vrs: &[fmi2ValueReference], causality: Causality, what: &str| -> Option<Vec<usize>> {
-                let mut out = Vec::with_capacity(vrs.len());
+            let logger = &inst.logger;
+            // the indices into the instance's buffers, kept between calls
+            let lookup = |vrs: &[fmi2ValueReference], causality: Causality, what: &str, out: &mut Vec<usize>| -> bool {
+                out.clear();
                 for &r in vrs {
                     match find::<M>(VarType::Real, r) {
                         Some(i) if M::variables()[i].causality == causality => out.push(i),
                         Some(i) => {
-                            inst.logger.error(&format!("{F}: `{}` (value reference {r}) is not {what}", M::variables()[i].name));
-                            return None;
+                            logger.error(&format!("{F}: `{}` (value reference {r}) is not {what}", M::variables()[i].name));
+                            return false;
                         }
                         None => {
-                            inst.logger.error(&format!("{F}: unknown value reference {r}: no Real variable has it"));
-                            return None;
+                            logger.error(&format!("{F}: unknown value reference {r}: no Real variable has it"));
+                            return false;
                         }
                     }
                 }
-                Some(out)
+                true
             };
-            let Some(unknown) = lookup(refs(v_unknown, n_unknown), Causality::Output, "an output (the unknowns are outputs)")
-            else {
+            let b = &mut inst.buffers;
+            if !lookup(refs(v_unknown, n_unknown), Causality::Output, "an output (the unknowns are outputs)", &mut b.unknown)
+                || !lookup(refs(v_known, n_known), Causality::Input, "an input (the knowns are inputs)", &mut b.known)
+            {
                 return Status::Error;
-            };
-            let Some(known) = lookup(refs(v_known, n_known), Causality::Input, "an input (the knowns are inputs)") else {
-                return Status::Error;
-            };
+            }
             let seed = if n_known == 0 { &[][..] } else { std::slice::from_raw_parts(dv_known, n_known) };
-            let mut out = vec![0.0; n_unknown];
-            match inst.model.directional_derivative(&unknown, &known, seed, &mut out) {
+            b.reals.clear();
+            b.reals.resize(n_unknown, 0.0);
+            match inst.model.directional_derivative(&b.unknown, &b.known, seed, &mut b.reals) {
                 Ok(()) => {
-                    for (k, x) in out.into_iter().enumerate() {
-                        *dv_unknown.add(k) = x;
+                    for (k, x) in b.reals.iter().enumerate() {
+                        *dv_unknown.add(k) = *x;
                     }
                     Status::Ok
                 }
