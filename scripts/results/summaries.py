@@ -170,6 +170,32 @@ def fast_right_end():
     return md
 
 
+def convergence():
+    """The grid studies in one sentence each: the open tube over two and ten cycles
+    (docs/results.md 3) and the loop's Q0 over the resolutions (10d)."""
+    out = ("And the flow is not grid-converged: over the first two cycles at 4 Hz it is 1.68, 2.56 and "
+           "1.72 cm^3/s on the 16, 32 and 64 grids")
+    g10 = RES / "grid10" / "grid10.csv"
+    if g10.exists():
+        with open(g10, newline="") as f:
+            rows = list(csv.reader(f))
+        head, last = rows[0], rows[-1]
+        done = [(h.split(" ")[1], float(v)) for h, v in zip(head[1:], last[1:]) if v]
+        if done and float(last[0]) >= 2.5 - 1e-9:
+            out += "; over ten, " + " and ".join(f"{v:.2f}" for _, v in done) + " on the " + \
+                " and ".join(g.split("x")[0] for g, _ in done) + " grids"
+    out += " (section 3)"
+    res = RES / "resolution" / "resolution.csv"
+    if res.exists():
+        rows = sorted(read_csv(res), key=lambda r: num(r, "resolution"))
+        if len(rows) >= 3:
+            out += (", and the sealed loop's free flow at 4 Hz rises from " +
+                    ", ".join(f"{num(r, 'Q0'):.2f}" for r in rows) + " cm^3/s on grids " +
+                    ", ".join(f"{num(r, 'resolution'):g}" for r in rows) + " times the paper's, with no sign yet "
+                    "of an order (section 10d)")
+    return out + ". "
+
+
 def loop_stated():
     """The sealed loop in one sentence: the stated-time curve at 4 Hz (docs/results.md 10c)."""
     path = RES / "pump_curve" / "warm_curve.csv"
@@ -242,8 +268,7 @@ def opening():
         f"tube by {min(fsp):.1f}-{max(fsp):.1f} cm^3/s (1-10 Hz), as much as the flow itself (fluid leaks "
         f"through the squeezed wall), and the right-end flow is positive at {fast_pos} of Table 3's six "
         "frequencies, the paper's two negative ones included, smaller than the paper's where the paper's is "
-        "large and larger where it is almost zero (section 4a). And the flow is not grid-converged: over the "
-        "first two cycles at 4 Hz it is 1.68, 2.56 and 1.72 cm^3/s on the 16, 32 and 64 grids (section 3). "
+        f"large and larger where it is almost zero (section 4a). {convergence()}"
         "Use `fast` for trends and demos; for a number use `paper` or finer, run it long (50 s), and read the "
         "station spread and the drift printed beside it. Nothing below is tuned to match the paper. "
         "(This paragraph's numbers: `python3 scripts/results/summaries.py`, from docs/results/circle.csv, "
