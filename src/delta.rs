@@ -1,12 +1,11 @@
 //! The regularised 4-point delta function, its stencils, spreading and
 //! interpolation (docs/method.md 2).
 
-use crate::fluid::force::ForceDensity;
+use crate::fluid::force::{mark, Blocks, ForceDensity, Mark};
 use crate::grid::Grid;
 use crate::parallel::{avx2_dispatch, Shared};
 use rayon::prelude::*;
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, Ordering::Relaxed};
 
 /// Peskin's 4-point kernel phi(r), r in units of h, as docs/method.md 2 writes it:
 /// the reference the stencils' weights are tested against (they evaluate the
@@ -123,15 +122,16 @@ unsafe fn spread_points(
     force: &[[f64; 3]],
     weight: &[f64],
     f: &[Shared<'_, f64>; 3],
-    marks: &[AtomicBool],
+    marks: &[Mark],
+    blocks: Blocks,
     xs: Range<u32>,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the feature was detected at run time; the caller keeps the rest
-        return unsafe { spread_points_avx2(grid, order, stencils, force, weight, f, marks, xs) };
+        return unsafe { spread_points_avx2(grid, order, stencils, force, weight, f, marks, blocks, xs) };
     }
-    unsafe { spread_points_portable(grid, order, stencils, force, weight, f, marks, xs) }
+    unsafe { spread_points_portable(grid, order, stencils, force, weight, f, marks, blocks, xs) }
 }
 
 /// The x planes a worker of the spreading owns.
@@ -171,7 +171,8 @@ unsafe fn spread_points_portable(
     force: &[[f64; 3]],
     weight: &[f64],
     f: &[Shared<'_, f64>; 3],
-    marks: &[AtomicBool],
+    marks: &[Mark],
+    blocks: Blocks,
     xs: Range<u32>,
 ) {
     let (ny, nz) = (grid.ny, grid.nz);
@@ -186,10 +187,11 @@ unsafe fn spread_points_portable(
         let g = [fk[0] * scale, fk[1] * scale, fk[2] * scale];
         let z0 = s.iz[0] as usize;
         let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
+        let bits = blocks.of_stencil(z0, contiguous);
         for a in (0..4).filter(|&a| mine[a]) {
             for b in 0..4 {
                 let line = s.ix[a] as usize * ny + s.iy[b] as usize;
-                marks[line].store(true, Relaxed);
+                mark(marks, line, bits);
                 let row = line * nz;
                 let wab = s.wx[a] * s.wy[b];
                 let w = [wab * s.wz[0], wab * s.wz[1], wab * s.wz[2], wab * s.wz[3]];
@@ -239,7 +241,8 @@ unsafe fn spread_points_avx2(
     force: &[[f64; 3]],
     weight: &[f64],
     f: &[Shared<'_, f64>; 3],
-    marks: &[AtomicBool],
+    marks: &[Mark],
+    blocks: Blocks,
     xs: Range<u32>,
 ) {
     use std::arch::x86_64::*;
@@ -257,10 +260,11 @@ unsafe fn spread_points_avx2(
         let wz = _mm256_loadu_pd(s.wz.as_ptr());
         let z0 = s.iz[0] as usize;
         let contiguous = z0 + 3 < nz && s.iz[3] as usize == z0 + 3;
+        let bits = blocks.of_stencil(z0, contiguous);
         for a in (0..4).filter(|&a| mine[a]) {
             for b in 0..4 {
                 let line = s.ix[a] as usize * ny + s.iy[b] as usize;
-                marks[line].store(true, Relaxed);
+                mark(marks, line, bits);
                 let row = line * nz;
                 let wab = s.wx[a] * s.wy[b];
                 let w = _mm256_mul_pd(_mm256_set1_pd(wab), wz);
@@ -428,17 +432,17 @@ impl Spreader {
             self.cut_planes();
         }
         let order = &self.order[..stencils.len()];
-        let (out, marks) = f.shared();
+        let (out, marks, blocks) = f.shared();
         if !parallel {
             // SAFETY: one thread, all planes
-            unsafe { spread_points(grid, order, stencils, force, weight, &out, marks, 0..grid.nx as u32) };
+            unsafe { spread_points(grid, order, stencils, force, weight, &out, marks, blocks, 0..grid.nx as u32) };
             return;
         }
         let cuts = &self.cuts;
         (0..self.threads).into_par_iter().for_each(|t| {
             // SAFETY: the runs of planes cuts[t]..cuts[t + 1] are disjoint, and
             // each thread writes only the nodes and marks of its own
-            unsafe { spread_points(grid, order, stencils, force, weight, &out, marks, cuts[t]..cuts[t + 1]) };
+            unsafe { spread_points(grid, order, stencils, force, weight, &out, marks, blocks, cuts[t]..cuts[t + 1]) };
         });
     }
 }
@@ -632,7 +636,10 @@ mod tests {
         // every line holding force is marked (the step reads only those)
         for l in 0..grid.nx * grid.ny {
             let holds = (0..3).any(|c| f[c][l * grid.nz..(l + 1) * grid.nz].iter().any(|v| *v != 0.0));
-            assert!(!holds || density.is_marked(l), "line {l} holds force but is not marked");
+            let span = density.span(l).unwrap_or(0..0);
+            let outside = (0..3)
+                .any(|c| f[c][l * grid.nz..(l + 1) * grid.nz].iter().enumerate().any(|(k, v)| *v != 0.0 && !span.contains(&k)));
+            assert!(!holds || !outside, "line {l} holds force outside its mark {span:?}");
         }
         let mut uk = vec![[0.0; 3]; 50];
         interpolate_velocity(&grid, &st, &u, &mut uk);
@@ -676,10 +683,10 @@ mod tests {
         let (mut one, mut two) = (ForceDensity::new(&grid), ForceDensity::new(&grid));
         // SAFETY: one thread
         unsafe {
-            let (out, marks) = one.shared();
-            spread_points(&grid, &order, &st, &force, &weight, &out, marks, 0..8);
-            let (out, marks) = two.shared();
-            spread_points_portable(&grid, &order, &st, &force, &weight, &out, marks, 0..8);
+            let (out, marks, blocks) = one.shared();
+            spread_points(&grid, &order, &st, &force, &weight, &out, marks, blocks, 0..8);
+            let (out, marks, blocks) = two.shared();
+            spread_points_portable(&grid, &order, &st, &force, &weight, &out, marks, blocks, 0..8);
         }
         for c in 0..3 {
             let (a, b) = (one.components()[c], two.components()[c]);
@@ -815,9 +822,16 @@ mod tests {
                         }
                         for l in 0..grid.nx * grid.ny {
                             let holds = (0..3).any(|c| want[c][l * grid.nz..(l + 1) * grid.nz].iter().any(|v| *v != 0.0));
+                            let span = got.span(l).unwrap_or(0..0);
+                            let outside = (0..3).any(|c| {
+                                want[c][l * grid.nz..(l + 1) * grid.nz]
+                                    .iter()
+                                    .enumerate()
+                                    .any(|(k, v)| *v != 0.0 && !span.contains(&k))
+                            });
                             assert!(
-                                !holds || got.is_marked(l),
-                                "n = {n}, {threads} threads: line {l} holds force but is not marked"
+                                !holds || !outside,
+                                "n = {n}, {threads} threads: line {l} holds force outside its mark {span:?}"
                             );
                         }
                     }

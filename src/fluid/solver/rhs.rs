@@ -10,25 +10,14 @@ use crate::scene::Advection;
 use rustfft::num_complex::Complex64;
 
 avx2_dispatch! {
-/// r = rho u/dt - rho A + f along a z line; f (when the line holds any) is
-/// consumed (zeroed). Returns the sum of A along the line when `want_sum`
-/// (four partial sums in a fixed order, so the loop vectorises).
-fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], f: Option<&mut [f64]>, r: &mut [f64], want_sum: bool) -> f64 {
+/// r = rho u/dt - rho A along a z line (the force is added after, over the
+/// line's marked span only: `add_force`). Returns the sum of A along the line
+/// when `want_sum` (four partial sums in a fixed order, so the loop vectorises).
+fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], r: &mut [f64], want_sum: bool) -> f64 {
     let n = r.len();
     let (u, a) = (&u[..n], &a[..n]);
-    match f {
-        Some(f) => {
-            let f = &mut f[..n];
-            for k in 0..n {
-                r[k] = rho_dt * u[k] - rho * a[k] + f[k];
-                f[k] = 0.0;
-            }
-        }
-        None => {
-            for k in 0..n {
-                r[k] = rho_dt * u[k] - rho * a[k];
-            }
-        }
+    for k in 0..n {
+        r[k] = rho_dt * u[k] - rho * a[k];
     }
     if !want_sum {
         return 0.0;
@@ -44,6 +33,16 @@ fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], f: Option<&mut [f64]>, 
 }
 }
 
+/// r += f over a line's marked span, the force consumed (zeroed): the same
+/// sum, in the same order, as adding f at the end of the line's expression.
+#[inline(always)]
+fn add_force(r: &mut [f64], f: &mut [f64]) {
+    for (r, f) in r.iter_mut().zip(f.iter_mut()) {
+        *r += *f;
+        *f = 0.0;
+    }
+}
+
 impl FluidSolver {
     /// r = rho u/dt - rho A(u) + f, one z line (three components) at a time,
     /// into the z transforms; the spread force is consumed. The per-line sums
@@ -54,32 +53,27 @@ impl FluidSolver {
         let rho = self.rho;
         let advect = self.advection != Advection::Off;
         let momentum_conserving = self.advection == Advection::UpwindMomentumConserving;
-        let (fs, marked) = force.shared();
+        let (fs, marked, blocks) = force.shared();
         self.forward_fields(&|l, lines, scratch| {
             let at = l * nz;
-            let has_force = take(marked, l);
+            let span = take(marked, blocks, l);
             if advect {
                 advect_line(&grid, Neighbours::of(&grid, l / grid.ny, l % grid.ny), u, scratch);
             }
             let mut sums = [0.0; 3];
             for c in 0..3 {
-                // SAFETY: each z line belongs to exactly one worker
-                let fl = if has_force { Some(unsafe { fs[c].slice(at..at + nz) }) } else { None };
                 let ul = &u[c][at..at + nz];
                 let line = &mut lines[c][..nz];
                 if advect {
                     // (z always: the momentum the term adds is a diagnostic)
-                    sums[c] = rhs_line(rho_dt, rho, ul, &scratch[c][..nz], fl, line, momentum_conserving || c == 2);
+                    sums[c] = rhs_line(rho_dt, rho, ul, &scratch[c][..nz], line, momentum_conserving || c == 2);
                 } else {
-                    match fl {
-                        Some(fl) => {
-                            for k in 0..nz {
-                                line[k] = rho_dt * ul[k] + fl[k];
-                                fl[k] = 0.0;
-                            }
-                        }
-                        None => line.iter_mut().zip(ul).for_each(|(r, v)| *r = rho_dt * v),
-                    }
+                    line.iter_mut().zip(ul).for_each(|(r, v)| *r = rho_dt * v);
+                }
+                if let Some(span) = span.clone() {
+                    // SAFETY: each z line belongs to exactly one worker
+                    let fl = unsafe { fs[c].slice(at + span.start..at + span.end) };
+                    add_force(&mut line[span], fl);
                 }
             }
             sums
