@@ -117,7 +117,7 @@ def rigid(rows, f=1.2):
            "8e5 (dt 0.0005 s), Q_inf = 2 Q(4e5) - Q(2e5) from Q = Q_inf - c/kappa_bf; its error is the "
            "difference from the (4e5, 8e5) pair's Q_inf where that point exists, else the largest such difference. "
            "Regenerate: `.venv/bin/python scripts/results/s13_warm_curves.py`.", "",
-           "| dp [dyne/cm2] | Q at 2e5 | Q at 4e5 | Q at 8e5 | rigid-wall Q_inf [cm3/s] | its error | 4e5 below the rigid wall |",
+           "| dp [dyne/cm2] | Q at 2e5 | Q at 4e5 | Q at 8e5 | rigid-wall Q_inf [cm3/s] | its error | Q_inf - Q(4e5) [cm3/s] (share of Q_inf) |",
            "|---|---|---|---|---|---|---|"]
     table = []
     for dp in sorted(base):
@@ -134,7 +134,7 @@ def rigid(rows, f=1.2):
         q8 = f"{x['q8']:.3f}" if x["q8"] is not None else "-"
         es = "n/a" if e is None else (f"{e:.3f}" if x["err"] is not None else f"{e:.3f} (largest)")
         share = (x["qi"] - x["q4"]) / abs(x["qi"]) if x["qi"] else float("nan")
-        out.append(f"| {x['dp']:g} | {x['q2']:.3f} | {x['q4']:.3f} | {q8} | {x['qi']:.3f} | {es} | {100 * share:.1f}% |")
+        out.append(f"| {x['dp']:g} | {x['q2']:.3f} | {x['q4']:.3f} | {q8} | {x['qi']:.3f} | {es} | {x['qi'] - x['q4']:+.3f} ({100 * share:.0f}%) |")
     if len(table) >= 3:
         k = fit(np.array([x["dp"] for x in table]), np.array([x["qi"] for x in table]))
         out += ["", f"Fit of the rigid-wall points: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, "
