@@ -85,7 +85,7 @@ fn real_outputs() -> Vec<usize> {
 const CASES: [(f64, f64); 3] = [(0.0, 0.01), (0.0, 1.0 / 64.0), (0.8333, 0.0104)];
 
 #[test]
-fn c_abi_communication_step_allocates_nothing() {
+fn c_abi_communication_steps_allocate_nothing() {
     let _turn = one_at_a_time();
     let map = CString::new(map_path()).unwrap();
     let outputs: Vec<u32> = real_outputs().iter().map(|&i| VARIABLES[i].value_reference).collect();
