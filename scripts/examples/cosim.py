@@ -307,30 +307,27 @@ def iterated(p, w, H, t_end, tol=1e-3, max_iter=20, derivative=None):
             w.step(H)
             return (up - w.get(HEAD[1])) / (2 * e)
 
+        # the head's residual r(g) = dp_end(g) - g to zero: Newton from the last
+        # head with the two FMUs' slopes, or the secant from one trial at it
+        g0 = dps[-1]
         if newton:
-            g1 = dps[-1]
-            used = 0
-            while True:
-                q, d1 = trial(g1)
-                used += 1
-                r1 = d1 - g1
-                if abs(r1) <= tol or used >= max_iter:
-                    break
-                slope = bed_slope(q) * p.derivative(FLOW[1], HEAD[3]) - 1.0
-                g1 = g1 - r1 / slope
+            g1, used = g0, 0
         else:
-            g0 = dps[-1]
             q, d0 = trial(g0)
             r0, used = d0 - g0, 1
             g1 = d0
-            while True:
-                q, d1 = trial(g1)
-                used += 1
-                r1 = d1 - g1
-                if abs(r1) <= tol or used >= max_iter:
-                    break
+        while True:
+            q, d1 = trial(g1)
+            used += 1
+            r1 = d1 - g1
+            if abs(r1) <= tol or used >= max_iter:
+                break
+            if newton:
+                slope = bed_slope(q) * p.derivative(FLOW[1], HEAD[3]) - 1.0
+            else:
                 slope = (r1 - r0) / (g1 - g0) if g1 != g0 else -1.0
-                g0, r0, g1 = g1, r1, g1 - r1 / slope
+                g0, r0 = g1, r1
+            g1 = g1 - r1 / slope
         if abs(r1) > tol:
             raise Diverged(p.t, f"no convergence in {max_iter} trials (residual {r1:.3g})")
         p.drop(sp)
