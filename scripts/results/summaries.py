@@ -182,8 +182,10 @@ def convergence():
         head, last = rows[0], rows[-1]
         done = [(h.split(" ")[1], float(v)) for h, v in zip(head[1:], last[1:]) if v]
         if done and float(last[0]) >= 2.5 - 1e-9:
-            out += "; over ten, " + " and ".join(f"{v:.2f}" for _, v in done) + " on the " + \
-                " and ".join(g.split("x")[0] for g, _ in done) + " grids"
+            def listed(xs):
+                return xs[0] if len(xs) == 1 else ", ".join(xs[:-1]) + " and " + xs[-1]
+            out += "; over ten, " + listed([f"{v:.2f}" for _, v in done]) + " on the " + \
+                listed([g.split("x")[0] for g, _ in done]) + " grids"
     out += " (section 3)"
     res = RES / "resolution" / "resolution.csv"
     if res.exists():
