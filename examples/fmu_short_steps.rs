@@ -13,9 +13,7 @@
 use fmi_sys::fmi2::*;
 use std::time::Instant;
 use tubepump::fmi::export::*;
-use tubepump::fmi::{Causality, VarType};
-use tubepump::model::in_process::instance;
-use tubepump::model::table::VARIABLES;
+use tubepump::model::in_process::{instance, real_outputs};
 use tubepump::{Scene, Simulation};
 
 fn min(v: &[f64]) -> f64 {
@@ -33,11 +31,7 @@ fn main() {
     let rounds: usize = args.get(1).map_or(60, |s| s.parse().expect("rounds: a whole number"));
     let scenes = args.get(2).map_or("fast,paper,paper_loop", |s| s.as_str());
     let only = args.get(3).map(|s| s.as_str());
-    let outputs: Vec<u32> = VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
-        .map(|v| v.value_reference)
-        .collect();
+    let outputs: Vec<u32> = real_outputs();
     let mut values = vec![0.0; outputs.len()];
     if only.is_none() {
         let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();

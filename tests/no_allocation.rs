@@ -164,15 +164,9 @@ fn fmu_steps_at_h_equal_dt_and_output_reads_allocate_nothing() {
 fn c_abi_communication_steps_allocate_nothing() {
     use fmi_sys::fmi2::*;
     use tubepump::fmi::export::*;
-    use tubepump::fmi::{Causality, VarType};
-    use tubepump::model::in_process::{instance, vr};
-    use tubepump::model::table::VARIABLES;
+    use tubepump::model::in_process::{instance, real_outputs, vr};
     let _turn = one_at_a_time();
-    let outputs: Vec<u32> = VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
-        .map(|v| v.value_reference)
-        .collect();
+    let outputs: Vec<u32> = real_outputs();
     let head = vr("pressure_head").unwrap();
     let dt = Scene::fast_loop().dt;
     let mut values = vec![0.0; outputs.len()];

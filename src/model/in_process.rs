@@ -2,6 +2,7 @@
 //! the bench (`tubepump bench`) and the FMU examples time against the core.
 
 use crate::fmi::export::*;
+use crate::fmi::{Causality, VarType};
 use crate::model::table::VARIABLES;
 use fmi_sys::fmi2::*;
 use std::ffi::CString;
@@ -13,6 +14,12 @@ pub fn vr(name: &str) -> Result<u32, String> {
         .find(|v| v.name == name)
         .map(|v| v.value_reference)
         .ok_or_else(|| format!("the FMU has no variable `{name}`"))
+}
+
+/// The value references of every Real output, in the table's order (what an
+/// importer reads after each step).
+pub fn real_outputs() -> Vec<u32> {
+    VARIABLES.iter().filter(|v| v.causality == Causality::Output && v.ty == VarType::Real).map(|v| v.value_reference).collect()
 }
 
 /// `Ok` for fmi2OK, else an error naming the call and the scene.

@@ -9,9 +9,7 @@ use clap::Args;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 use tubepump::fmi::export::*;
-use tubepump::fmi::{Causality, VarType};
-use tubepump::model::in_process::{instance, ok, vr};
-use tubepump::model::table::VARIABLES;
+use tubepump::model::in_process::{instance, ok, real_outputs, vr};
 use tubepump::{Scene, Simulation};
 
 #[derive(Args, Debug)]
@@ -51,11 +49,7 @@ pub fn measure(name: &str, scene: Scene, rounds: usize) -> Result<FmuResult, Str
     let dt = scene.dt;
     let grid = [scene.nx, scene.ny, scene.nz];
     let json = serde_json::to_string(&Scene { threads: 1, ..scene.clone() }).map_err(|e| e.to_string())?;
-    let outputs: Vec<u32> = VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
-        .map(|v| v.value_reference)
-        .collect();
+    let outputs: Vec<u32> = real_outputs();
     let mut values = vec![0.0; outputs.len()];
     let mut sim = Simulation::new(Scene { threads: 1, ..scene }).map_err(|e| e.to_string())?;
     // SAFETY: each instance is used by this thread only and freed below
