@@ -13,6 +13,7 @@ cargo test --release --workspace -- --skip allocate_nothing
 # own too (a finished test's report, the next test's thread): one test at a time.
 cargo test --release --test no_allocation -- --test-threads=1
 cargo test --release -p pumpmap --test no_allocation -- --test-threads=1
+cargo test --release -p windkessel --test no_allocation -- --test-threads=1
 # VTK output is the default-off feature `vtk`: its tests run with it
 cargo test --release --features vtk --lib vtk
 # formatting and lints (rustfmt.toml; the toolchain's rustfmt and clippy components)

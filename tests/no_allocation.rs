@@ -1,38 +1,11 @@
 //! A step allocates nothing: every plan and buffer is made when
 //! the simulation is built. This test binary counts heap allocations.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Mutex, MutexGuard};
+use alloc_count::{count, one_at_a_time, Counting};
 use tubepump::{Scene, Simulation};
-
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        System.realloc(ptr, layout, new_size)
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-/// The counter sees every thread: the tests of this binary take turns, so
-/// that none counts another's allocations.
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
-fn one_at_a_time() -> MutexGuard<'static, ()> {
-    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
-}
 
 #[test]
 fn steps_allocate_nothing() {
@@ -45,12 +18,12 @@ fn steps_allocate_nothing() {
         }
         let mut sim = Simulation::new(scene).unwrap();
         sim.step().unwrap();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = count();
         for _ in 0..5 {
             sim.step().unwrap();
         }
         let _ = sim.diagnostics();
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = count();
         assert_eq!(after - before, 0, "{name}: {} allocations in 5 steps", after - before);
     }
 }
@@ -58,12 +31,12 @@ fn steps_allocate_nothing() {
 /// Allocations in `steps` steps after one warm-up step.
 fn allocations_in_steps(sim: &mut Simulation, steps: usize) -> usize {
     sim.step().unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = count();
     for _ in 0..steps {
         sim.step().unwrap();
     }
     let _ = sim.diagnostics();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    count() - before
 }
 
 /// As [`allocations_in_steps`] on a simulation with a pool of threads, up to
@@ -145,12 +118,12 @@ fn fmu_steps_at_h_equal_dt_and_output_reads_allocate_nothing() {
         };
         m.do_step(m.time(), dt, &log).unwrap();
         read(&mut m);
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = count();
         for _ in 0..5 {
             m.do_step(m.time(), dt, &log).unwrap();
             read(&mut m);
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = count();
         assert!(sum.is_finite());
         assert_eq!(after - before, 0, "{name}: {} allocations in 5 steps at H = dt with their outputs read", after - before);
     }
@@ -181,11 +154,11 @@ fn c_abi_communication_steps_allocate_nothing() {
             t += dt;
         };
         step(0);
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = count();
         for k in 1..6 {
             step(k);
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = count();
         fmi2FreeInstance(c);
         assert!(values.iter().all(|v| v.is_finite()));
         assert_eq!(after - before, 0, "fast_loop: {} allocations in 5 communication steps through the C ABI", after - before);

@@ -5,51 +5,20 @@
 //! gathers in the instance's buffers), and the model's side of each alone.
 //! This test binary counts heap allocations.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::CString;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Mutex, MutexGuard};
 
+use alloc_count::{count, one_at_a_time, Counting};
 use fmi2_layer::variables::{Causality, VarType};
 use fmi2_layer::{FmiModel, Logger, Phase, Value};
 use pumpmap::export::*;
 use pumpmap::model::table::{GUID, VARIABLES};
 use pumpmap::model::{PumpMap, Var};
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
 fn vr(var: Var) -> u32 {
     VARIABLES[var as usize].value_reference
-}
-
-/// The counter sees every thread: the tests of this binary take turns, so
-/// that none counts another's allocations.
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
-fn one_at_a_time() -> MutexGuard<'static, ()> {
-    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn count() -> usize {
-    ALLOCATIONS.load(Ordering::SeqCst)
 }
 
 /// The master's calls of one communication step of length `h` at head `dp`

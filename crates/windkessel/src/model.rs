@@ -27,13 +27,14 @@ pub use table::{Values, Var};
 /// makes for fmi2Set*): the ones a range with an open end cannot say.
 fn check_value(var: Var, value: &Value) -> Result<(), ModelError> {
     let info = var.info();
-    let unit = info.unit.map(|u| format!(" {u}")).unwrap_or_default();
     match (var, value) {
+        // (the message is formed only when it is sent: set runs at every step)
         (Var::C | Var::R, Value::Real(x)) if *x <= 0.0 => Err(ModelError::error(format!(
-            "invalid value {} for `{}`: allowed > 0 up to {}{unit}",
+            "invalid value {} for `{}`: allowed > 0 up to {}{}",
             num(*x),
             info.name,
-            num(info.max.unwrap_or(f64::INFINITY))
+            num(info.max.unwrap_or(f64::INFINITY)),
+            info.unit.map(|u| format!(" {u}")).unwrap_or_default()
         ))),
         _ => Ok(()),
     }
