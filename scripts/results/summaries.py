@@ -114,9 +114,13 @@ def paper50():
            f"50 s one at 4 Hz); the five stations' means spread {f2(min(s))}-{f2(max(s))} "
            f"(spread {f2(d['spread'])}). The box drifts: mean u_z reaches {f2(d['uz_end'])} cm/s and its time "
            f"mean, {f2(d['uz_mean'])} cm/s (trapezoids through the 1 s samples), times the disc area "
-           f"({DISC_AREA_PAPER:.2f} cm^2) is {f2(d['drift'])} cm^3/s, so {round(100 * d['drift'] / d['f_ave'])} % "
-           f"of f_ave is the whole fluid's drift (docs/drift.md) and the pumping part is about "
-           f"{f2(d['pumping'])} cm^3/s ({f2(d['pumping'] / TABLE3[4.0])} of the paper's f_ave). The wall's "
+           f"({DISC_AREA_PAPER:.2f} cm^2) is {f2(d['drift'])} cm^3/s, {round(100 * d['drift'] / d['f_ave'])} % of "
+           f"f_ave, and f_ave less it, the `pumping_flow` output, is {f2(d['pumping'])} cm^3/s. But the lumen does "
+           f"not carry the box's drift as a uniform flow: the momentum-conserving twin of this run drifts the "
+           f"other way (a change of the box's flux of some 5 cm^3/s) and its f_ave differs by 0.02 cm^3/s "
+           f"(the table after the 50-s runs below), so the subtraction over-corrects: if the lumen answers the "
+           f"drift as it answers that change (3% of a uniform flow at 4 Hz), f_ave is the pump's own flow to "
+           f"about 0.02 cm^3/s. The wall's "
            f"enclosed volume has changed by {100 * d['volume_change']:.1f} % by {d['t_end']:g} s (leakage "
            f"through the wall, docs/validation.md). Numbers: `python3 scripts/results/summaries.py` "
            f"from docs/results/perf/paper50_run1.csv (a row every 1000 steps).\n")
@@ -124,12 +128,13 @@ def paper50():
     return md
 
 
-# --- Table 3 (5-7 s) and fast ---------------------------------------------
+# --- Table 3 (50 s) and fast ---------------------------------------------
 
 def table3_rows():
     rows = read_csv(RES / "table3_paper.csv")
     return [dict(f=num(r, "f_Hz"), adv=r["advection"], t=num(r, "t_sim_s"), right=num(r, "mean_flux_z20"),
-                 spread=num(r, "station_spread"), second=num(r, "mean_flux_z20_second_half")) for r in rows]
+                 spread=num(r, "station_spread"), second=num(r, "mean_flux_z20_second_half"),
+                 uz=num(r, "mean_uz")) for r in rows]
 
 
 def fast_rows():
@@ -226,6 +231,58 @@ def loop_stated():
             f"the same state lie on that curve to {100 * min(off):.0f}-{100 * max(off):.0f}% (section 10c).")
 
 
+def advection_sentence(t3):
+    """The two advection options of Table 3 side by side where both reached 50 s (section 4b)."""
+    up = {x["f"]: x for x in t3 if x["adv"].startswith("upwind (")}
+    mc = {x["f"]: x for x in t3 if x["adv"].startswith("momentum")}
+    both = [f for f in up if f in mc and up[f]["t"] >= 50 - 1e-6 and mc[f]["t"] >= 50 - 1e-6]
+    if not both:
+        return ""
+    rel = [abs(mc[f]["right"] / up[f]["right"] - 1) for f in both]
+    duz = [abs(mc[f]["uz"] - up[f]["uz"]) for f in both]
+    n = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "all six"}[len(both)]
+    return (f"The momentum-conserving advection gives the same f_ave at {n} frequencies to "
+            f"{100 * min(rel):.0f}-{100 * max(rel):.0f}% at 50 s, with a box drift different by up to "
+            f"{max(duz):.2f} cm/s: the "
+            "difference lies in the fluid outside the tube, so the split of f_ave into drift and pumping flow "
+            "depends on the advection form where f_ave does not (section 4b). ")
+
+
+BOX_SECTION_PAPER = 16.0  # cm^2, Lx Ly of `paper` (4 x 4 cm)
+
+
+def advection_pairs():
+    """Table 3's two advection options side by side at 50 s (docs/results.md 4b,
+    docs/drift.md): how much of a change of the box's drift reaches the lumen."""
+    t3 = read_csv(RES / "table3_paper.csv")
+    up = {num(r, "f_Hz"): r for r in t3 if r["advection"].startswith("upwind (")}
+    mc = {num(r, "f_Hz"): r for r in t3 if r["advection"].startswith("momentum")}
+    md = ("| f [Hz] | f_ave upwind | f_ave momentum-conserving | change of f_ave [cm3/s] | mean u_z upwind "
+          "[cm/s] | mean u_z momentum-conserving | change of the box's flux, d(mean u_z) x Lx Ly [cm3/s] | "
+          "what a uniform drift would move through the disc, d(mean u_z) x disc [cm3/s] | share of it the lumen "
+          "carries |\n|---|---|---|---|---|---|---|---|---|\n")
+    shares = []
+    for f in sorted(up):
+        if f not in mc or num(up[f], "t_sim_s") < 50 - 1e-6 or num(mc[f], "t_sim_s") < 50 - 1e-6:
+            continue
+        qa, qb = num(up[f], "mean_flux_z20"), num(mc[f], "mean_flux_z20")
+        ua, ub = num(up[f], "mean_uz"), num(mc[f], "mean_uz")
+        disc = (ub - ua) * DISC_AREA_PAPER
+        share = (qb - qa) / disc if abs(disc) > 0.05 else float("nan")
+        if math.isfinite(share):
+            shares.append(share)
+        md += (f"| {f:g} | {qa:.3f} | {qb:.3f} | {qb - qa:+.3f} | {ua:+.3f} | {ub:+.3f} | "
+               f"{(ub - ua) * BOX_SECTION_PAPER:+.2f} | {disc:+.3f} | "
+               + (f"{share:+.2f}" if math.isfinite(share) else "- (no change of drift)") + " |\n")
+    if shares:
+        md += (f"\nBoth options at 50 s on `paper` (docs/results/table3_paper.csv; mean u_z is the time mean of "
+               f"the box mean). Where the box's drift changes, the lumen carries {min(shares):+.2f} to "
+               f"{max(shares):+.2f} of what a uniform drift would move through the disc. Regenerate: "
+               "`python3 scripts/results/summaries.py`.\n")
+    (RES / "table3_advection.md").write_text(md)
+    return md
+
+
 def opening():
     circle = read_csv(RES / "circle.csv")
     area = {}
@@ -258,11 +315,12 @@ def opening():
         f"(ratios {num(conv, 'ratio_u'):.2f} / {num(conv, 'ratio_v'):.2f} / {num(conv, 'ratio_w'):.2f} against "
         "the paper's 1.85 / 1.85 / 1.80). The flows are another matter. **The longest, best-resolved run**, "
         f"`paper` (32 x 32 x 256) at 4 Hz to the paper's {d['t_end']:g} s, gives f_ave = {d['f_ave']:.3f} "
-        f"cm^3/s against the paper's {TABLE3[4.0]:.2f}: **{g(d['ratio'])} of it**, and "
-        f"{round(100 * d['drift'] / d['f_ave'])} % of that is the whole box drifting (the pumping part is "
-        f"about {f2(d['pumping'])} cm^3/s); its five stations spread {f2(d['spread'])} cm^3/s and its running "
+        f"cm^3/s against the paper's {TABLE3[4.0]:.2f}: **{g(d['ratio'])} of it** (the box drifts, but the "
+        f"lumen carries only a few percent of its drift: section 4b); its five stations spread {f2(d['spread'])} cm^3/s and its running "
         f"mean was still {d['f5']:.2f} at 5 s (section 4b). Of the Table 3 runs on `paper` (upwind, the paper's "
-        f"advection), {at50} reached the paper's 50 s ({fifty}); the others reached {span} so far. "
+        f"advection), {at50} reached the paper's 50 s ({fifty})"
+        + (f"; the others reached {span} so far. " if len(long_) < len(up) else ". ")
+        + advection_sentence(t3) +
         f"{same} of the 6 signs are the paper's, and the three large flows (1.2, 2.45, "
         f"4 Hz) are {f2(min(ratios))}-{f2(max(ratios))} of the paper's at the times reached; "
         f"the station spread is {f2(min(x['spread'] for x in up))}-{f2(max(x['spread'] for x in up))} "
@@ -322,7 +380,7 @@ def stability():
 
 
 def write_all():
-    for f in (paper50, fast_right_end, opening, stability):
+    for f in (paper50, fast_right_end, advection_pairs, opening, stability):
         f()
 
 
