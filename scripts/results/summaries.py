@@ -248,6 +248,45 @@ def advection_sentence(t3):
             "depends on the advection form where f_ave does not (section 4b). ")
 
 
+def open_against_loop():
+    """Is the open tube's fall of f_ave at 4 Hz (1.34 at 5 s, 0.885 at 50 s) the
+    loop's creep (docs/results.md 10b)? 10-s windows of the per-cycle records and
+    the wall's shape at each window's end, for the two runs on the paper grid."""
+    def windows(name, flow_key, t_end):
+        rows = read_csv(RES / "long" / name / "cycles.csv")
+        shape = {round(num(r, "t")): r for r in read_csv(RES / "long" / name / "geometry.csv")}
+        out = []
+        for w in range(0, t_end, 10):
+            rr = [r for r in rows if w <= num(r, "t_start") < w + 10]
+            if not rr or w + 10 not in shape:
+                break
+            mean = lambda k: sum(num(r, k) for r in rr) / len(rr)  # noqa: E731
+            out.append(dict(w=w, shift=num(shape[w + 10], "free_rings_rms_shift"), work=mean("cycle_work_end"),
+                            flow=mean(flow_key)))
+        return out
+
+    op = windows("table3_f4_upwind", "cycle_mean_flux_z20_end", 50)
+    lo = windows("paper_loop_f4_dp0", "cycle_loop_flow_end", 50)
+    md = ("| window [s] | open tube: rings' rms axial shift at its end [cm] | tethers' work/cycle [erg] | mean of "
+          "cycle means at z = 20 [cm3/s] | loop: rings' rms axial shift [cm] | tethers' work/cycle [erg] | mean "
+          "of cycle means, loop flow [cm3/s] |\n|---|---|---|---|---|---|---|\n")
+    for a, b in zip(op, lo):
+        md += (f"| {a['w']}-{a['w'] + 10} | {a['shift']:.4f} | {a['work']:.0f} | {a['flow']:.3f} | "
+               f"{b['shift']:.4f} | {b['work']:.0f} | {b['flow']:.3f} |\n")
+    later = [a["flow"] for a in op[1:]]
+    md += (f"\n`paper` (`table3_f4_upwind`) and `paper_loop` (`paper_loop_f4_dp0`) at 4 Hz, a = 0.64, d = 0.5, "
+           "from docs/results/long/*/cycles.csv (one row per forcing cycle) and geometry.csv (the wall at each "
+           "chunk's end, the start of a compression; the rms axial shift is that of the ring centres outside the "
+           "pump from their built places). Over 0-50 s the rings' rms shift grows "
+           f"{op[-1]['shift'] / op[0]['shift']:.1f}-fold in the open tube and {lo[-1]['shift'] / lo[0]['shift']:.1f}-"
+           f"fold in the loop, and the tethers' work per cycle falls by {100 * (1 - op[-1]['work'] / op[0]['work']):.0f}% "
+           f"and {100 * (1 - lo[-1]['work'] / lo[0]['work']):.0f}%; the open tube's cycle means after 10 s stay "
+           f"within {min(later):.2f}-{max(later):.2f} cm3/s, below the first window's {op[0]['flow']:.2f}. "
+           "Regenerate: `python3 scripts/results/summaries.py`.\n")
+    (RES / "long" / "open_against_loop.md").write_text(md)
+    return md
+
+
 BOX_SECTION_PAPER = 16.0  # cm^2, Lx Ly of `paper` (4 x 4 cm)
 
 
@@ -380,7 +419,7 @@ def stability():
 
 
 def write_all():
-    for f in (paper50, fast_right_end, advection_pairs, opening, stability):
+    for f in (paper50, fast_right_end, advection_pairs, open_against_loop, opening, stability):
         f()
 
 
