@@ -96,8 +96,46 @@ def main():
         [dict(f=f, heads="all" if span is None else f"|dp| <= {span:g}",
               **{k: float(v) for k, v in x.items()}) for (f, span), x in fits.items()], indent=1) + "\n")
     rl = rigid(rows)
-    plot(rows, short, fits)
-    print("\n".join(lines + [""] + fl + [""] + rl))
+    ol, own_rows = own(rows, short)
+    plot(rows, short, fits, own_rows)
+    print("\n".join(lines + [""] + fl + [""] + rl + [""] + ol))
+
+
+def own(rows, short):
+    """The 1.2 and 2.45 Hz curves from their own history: the base state is 20 s
+    at that frequency from rest (dp = 0; docs/results/long/paper_loop_fF_dp0),
+    not 20 s at 4 Hz; then 6 s at the point and the last 3 s, as for the curves.
+    Beside each point, the curve's point after the 4-Hz history and the 5-s one."""
+    out = ["The 1.2 and 2.45 Hz curves from their own history: 20 s at that frequency from rest (dp = 0), then "
+           "6 s at the point, the last 3 s (`warm_points.py --set-name own_fF --base "
+           "docs/results/long/paper_loop_fF_dp0/state_t20.json.gz`), beside the curve's points after 20 s at 4 Hz "
+           "and the 5-s curve from rest. Regenerate: `.venv/bin/python scripts/results/s13_warm_curves.py`.", "",
+           "| f [Hz] | dp [dyne/cm2] | Q, own history [cm3/s] | sd of cycle means | drift [%/s] | Q after 4 Hz "
+           "[cm3/s] | own - after 4 Hz | 5-s curve | wall [s] (load) |", "|---|---|---|---|---|---|---|---|---|"]
+    after = {(x["f"], x["dp"]): x["Q"] for x in rows}
+    own_rows, fits = [], []
+    for f in (1.2, 2.45):
+        path = WARM / f"own_f{f:g}" / "points.csv"
+        if not path.exists():
+            continue
+        sel = sorted(csv.DictReader(open(path)), key=lambda r: float(r["dp"]))
+        for r in sel:
+            dp, q = float(r["dp"]), float(r["mean_loop_flow"])
+            qa, q5 = after.get((f, dp)), short.get((f, dp))
+            drift = float(r["trend_per_s"]) / abs(q) if q else float("nan")
+            own_rows.append(dict(f=f, dp=dp, Q=q, sd=float(r["cycle_mean_sd"])))
+            out.append(f"| {f:g} | {dp:g} | {q:.3f} | {float(r['cycle_mean_sd']):.3f} | {100 * drift:+.2f} | "
+                       + (f"{qa:.3f} | {q - qa:+.3f}" if qa is not None else "n/a | n/a")
+                       + (f" | {q5:.3f}" if q5 is not None else " | n/a"))
+            out[-1] += f" | {float(r['wall_s']):.0f} ({float(r['max_load']):.1f}) |"
+        if len(sel) >= 3:
+            k = fit(np.array([float(r["dp"]) for r in sel]), np.array([float(r["mean_loop_flow"]) for r in sel]))
+            fits.append(f"- {f:g} Hz, own history: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, R_p = {k['rp']:.1f} "
+                        f"+- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} heads).")
+    if own_rows:
+        out += [""] + fits
+        (OUT / "warm_own.md").write_text("\n".join(out) + "\n")
+    return (out if own_rows else []), own_rows
 
 
 def rigid(rows, f=1.2):
@@ -144,7 +182,7 @@ def rigid(rows, f=1.2):
     return out
 
 
-def plot(rows, short, fits):
+def plot(rows, short, fits, own_rows=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -157,6 +195,10 @@ def plot(rows, short, fits):
                     color=f"C{i}", capsize=2, label=f"{f:g} Hz, stated time (26 s, warm)")
         s5 = sorted((dp, q) for (ff, dp), q in short.items() if ff == f)
         ax.plot([a for a, _ in s5], [b for _, b in s5], "x--", color=f"C{i}", alpha=0.7, label=f"{f:g} Hz, 5 s from rest")
+        mine = [x for x in own_rows if x["f"] == f]
+        if mine:
+            ax.errorbar([x["dp"] for x in mine], [x["Q"] for x in mine], yerr=[x["sd"] for x in mine], fmt="s:",
+                        color=f"C{i}", mfc="none", capsize=2, label=f"{f:g} Hz, stated time, its own 20 s")
     ax.axhline(0, color="gray", lw=0.5)
     ax.set_xlabel("pressure head dp [dyne/cm^2]")
     ax.set_ylabel("cycle-mean loop flow [cm^3/s]")
