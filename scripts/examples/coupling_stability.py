@@ -7,6 +7,7 @@ secant on the head) at steps where the explicit one fails. Writes
 docs/coupling/stability.json, stability.md (the table) and stability.png.
 
     .venv/bin/python scripts/examples/coupling_stability.py [--quick]
+    .venv/bin/python scripts/examples/coupling_stability.py --report-only   # the table from stability.json
 
 A run is unstable when the head leaves TubePump's range (|dp| > 2e4 dyne/cm2, the
 FMU refuses it: the master stops) or when the head's largest swing about its mean
@@ -46,10 +47,38 @@ def swing(r, T):
     return float(np.abs(late - late.mean()).max())
 
 
+def write_table(rows, it_rows, L, R_p, R_p_sr):
+    """stability.md: each explicit run beside the lumped estimates, the sample's
+    (Q(t_n) handed over) and the step mean's (what the masters hand: step_loop_flow)."""
+    lines = ["| C (cm5/dyne) | R (dyne.s/cm5) | H (s) | explicit (Jacobi, step mean) | lumped \\|lambda\\|, step mean "
+             "(R_p curve) | estimate H_max, step mean: R_p from curve / step response (s) | the same for the sample "
+             "(s) |", "|---|---|---|---|---|---|---|"]
+    for x in rows:
+        C, R, H = x["C"], x["R"], x["H"]
+        rho = theory.step_mean_radius(L, R_p, C, R, H)
+        est = theory.max_stable_H_step_mean(L, R_p, C, R)
+        est_sr = theory.max_stable_H_step_mean(L, R_p_sr, C, R)
+        lines.append(f"| {C:g} | {R:g} | {H:g} | {'stable' if x['stable'] else '**unstable**'}: {x['note']} | "
+                     f"{rho:.3f} | {est:.4g} / {est_sr:.4g} | {x['H_est']:.4g} / {x['H_est_step_response_Rp']:.4g} |")
+    lines += ["", "| C | R | H (s) | iterated | trials per step (mean, max) | substeps per step, explicit | extra substeps per step | fixed-point factor (lumped) |", "|---|---|---|---|---|---|---|---|"]
+    for x in it_rows:
+        if "mean_trials" in x:
+            lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | {'stable' if x['stable'] else 'unstable'}: swing {x['swing']:.4g} (reference {x['reference_swing']:.4g}) | {x['mean_trials']:.2f}, {x['max_trials']} | {x['substeps_per_step']:.0f} | {x['extra_substeps_per_step']:.0f} | {x['fixed_point_factor']:.2f} |")
+        else:
+            lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | failed: {x['note']} | | | | |")
+    (OUT / "stability.md").write_text("\n".join(lines) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="one step either side of each estimate")
+    ap.add_argument("--report-only", action="store_true",
+                    help="rewrite stability.md from stability.json (the lumped estimates recomputed)")
     a = ap.parse_args()
+    if a.report_only:
+        d = json.loads((OUT / "stability.json").read_text())
+        write_table(d["explicit"], d["iterated"], d["L_eff"], d["R_p"], d["R_p_step_response"])
+        return
     sr = json.loads((OUT / "step_response.json").read_text())
     op = json.loads((OUT / "operating_point.json").read_text())
     c = op["curve"]
@@ -103,16 +132,7 @@ def main():
         it_rows.append(row)
         print(f"iterated C = {C:g}, R = {R:g}, H = {H:g}: {row}", flush=True)
     (OUT / "stability.json").write_text(json.dumps({"L_eff": L, "R_p": R_p, "R_p_step_response": sr["R_p"], "explicit": rows, "iterated": it_rows}, indent=1, default=float))
-    lines = ["| C (cm5/dyne) | R (dyne.s/cm5) | H (s) | explicit (Jacobi) | lumped \\|lambda\\| (R_p curve) | estimate H_max, R_p from curve / step response (s) |", "|---|---|---|---|---|---|"]
-    for x in rows:
-        lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | {'stable' if x['stable'] else '**unstable**'}: {x['note']} | {x['rho_theory']:.3f} | {x['H_est']:.4g} / {x['H_est_step_response_Rp']:.4g} |")
-    lines += ["", "| C | R | H (s) | iterated | trials per step (mean, max) | substeps per step, explicit | extra substeps per step | fixed-point factor (lumped) |", "|---|---|---|---|---|---|---|---|"]
-    for x in it_rows:
-        if "mean_trials" in x:
-            lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | {'stable' if x['stable'] else 'unstable'}: swing {x['swing']:.4g} (reference {x['reference_swing']:.4g}) | {x['mean_trials']:.2f}, {x['max_trials']} | {x['substeps_per_step']:.0f} | {x['extra_substeps_per_step']:.0f} | {x['fixed_point_factor']:.2f} |")
-        else:
-            lines.append(f"| {x['C']:g} | {x['R']:g} | {x['H']:g} | failed: {x['note']} | | | | |")
-    (OUT / "stability.md").write_text("\n".join(lines) + "\n")
+    write_table(rows, it_rows, L, R_p, sr["R_p"])
     import matplotlib
 
     matplotlib.use("Agg")

@@ -126,7 +126,7 @@ def settling(folder: pathlib.Path, width=10.0):
         head += ["baffle force z [dyne]"]
     head += ["tube axial shift [cm]", "tube length [cm]"]
     st = status.get("settle_test")
-    lines = [f"# {folder.name}: {width:g}-s window means", "",
+    lines = [f"**{folder.name}: {width:g}-s window means.**", "",
              f"Scene `{json.loads((folder / 'run.json').read_text())['scene']}` with "
              f"{', '.join(json.loads((folder / 'run.json').read_text())['sets'])}; "
              f"{len(status['chunks'])} chunks to t = {status['chunks'][-1]['t_end']:g} s. "

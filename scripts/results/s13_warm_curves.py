@@ -97,8 +97,61 @@ def main():
               **{k: float(v) for k, v in x.items()}) for (f, span), x in fits.items()], indent=1) + "\n")
     rl = rigid(rows)
     ol, own_rows = own(rows, short)
-    plot(rows, short, fits, own_rows)
-    print("\n".join(lines + [""] + fl + [""] + rl + [""] + ol))
+    sl, settled_rows = settled(rows, short)
+    plot(rows, short, fits, own_rows, settled_rows)
+    print("\n".join(lines + [""] + fl + [""] + rl + [""] + ol + [""] + sl))
+
+
+def settled(rows, short, f=4.0, window=20.0, tol=0.02):
+    """The 4-Hz curve from the settled state: the dp = 0 run's state at 200 s
+    (it passes the settle test there, docs/results/long/paper_loop_f4_dp0), each
+    head set in it and run 40 s (sets settled_f4_a, settled_f4_b); each point's
+    own settle test over its 40 s (the mean over the last 20 s against the 20 s
+    before, from the exact loop-flow integral), its mean over the last 20 s."""
+    from long_run import read_rows, settle_test
+    pts = []
+    for sdir in sorted(WARM.glob(f"settled_f{f:g}_*")):
+        path = sdir / "points.csv"
+        if not path.exists():
+            continue
+        for r in csv.DictReader(open(path)):
+            rr = read_rows(sdir / r["name"] / "run.csv.gz")
+            test = settle_test(rr[1:], rr[0], "loop", window)
+            pts.append(dict(dp=float(r["dp"]), Q=float(r["mean_loop_flow"]), sd=float(r["cycle_mean_sd"]),
+                            drift=float(r["trend_per_s"]), test=test, t0=float(r["t_base"]), t_end=float(r["t_end"]),
+                            wall=float(r["wall_s"]), load=float(r["max_load"])))
+    if not pts:
+        return [], []
+    pts.sort(key=lambda x: x["dp"])
+    stated = {x["dp"]: x["Q"] for x in rows if x["f"] == f}
+    out = [f"The {f:g} Hz curve from the settled state: the dp = 0 run's state at t = {pts[0]['t0']:g} s (where it passes "
+           "the settle test), each head set in it and run 40 s; Q is the mean of the cycle means over the last 20 s, "
+           "the settle test compares the last 20 s with the 20 s before (from the loop-flow integral; tolerance "
+           f"{100 * tol:g}%), \"stated time\" is the point after 20 s at 4 Hz and 6 s at the head (above). Regenerate: "
+           "`.venv/bin/python scripts/results/s13_warm_curves.py`.", "",
+           "| dp [dyne/cm2] | Q settled [cm3/s] | sd of cycle means | settle test: last 20 s vs the 20 s before | "
+           "Q at the stated time | 5-s curve | wall [s] (load) |", "|---|---|---|---|---|---|---|"]
+    for x in pts:
+        t = x["test"]
+        verdict = (f"{t['mean_last']:.3f} vs {t['mean_prev']:.3f}: {100 * t['rel_change']:.1f}% "
+                   + ("(passed)" if t["rel_change"] < tol else "(**not passed**)")) if t else "n/a"
+        qs, q5 = stated.get(x["dp"]), short.get((f, x["dp"]))
+        out.append(f"| {x['dp']:g} | {x['Q']:.3f} | {x['sd']:.3f} | {verdict} | "
+                   + (f"{qs:.3f}" if qs is not None else "n/a") + " | " + (f"{q5:.3f}" if q5 is not None else "n/a")
+                   + f" | {x['wall']:.0f} ({x['load']:.1f}) |")
+    if len(pts) >= 3:
+        for span in (None, 20.0):
+            sel = [x for x in pts if span is None or abs(x["dp"]) <= span]
+            if len(sel) < 3:
+                continue
+            k = fit(np.array([x["dp"] for x in sel]), np.array([x["Q"] for x in sel]))
+            out.append(f"- fit over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} heads): Q0 = {k['q0']:.3f} +- "
+                       f"{k['q0_se']:.3f} cm3/s, R_p = {k['rp']:.1f} +- {k['rp_se']:.1f} dyne s/cm5, rms residual "
+                       f"{k['rms']:.3f}")
+            if span is not None:
+                (OUT / "settled_fit.json").write_text(json.dumps({kk: float(v) for kk, v in k.items()}, indent=1) + "\n")
+    (OUT / "warm_settled.md").write_text("\n".join(out) + "\n")
+    return out, [dict(f=f, **x) for x in pts]
 
 
 def own(rows, short):
@@ -133,9 +186,21 @@ def own(rows, short):
             fits.append(f"- {f:g} Hz, own history: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, R_p = {k['rp']:.1f} "
                         f"+- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} heads).")
     if own_rows:
-        out += [""] + fits
+        out += [""] + fits + own_rigid(own_rows, rows)
         (OUT / "warm_own.md").write_text("\n".join(out) + "\n")
     return (out if own_rows else []), own_rows
+
+
+def law_error(rows, f=1.2):
+    """The largest difference between the (2e5, 4e5) and (4e5, 8e5) extrapolations
+    of the after-4-Hz curve (the check of Q = Q_inf - c/kappa_bf)."""
+    def load(name):
+        path = WARM / name / "points.csv"
+        return {float(r["dp"]): float(r["mean_loop_flow"]) for r in csv.DictReader(open(path))} if path.exists() else {}
+    soft, stiff = load(f"curve_f{f:g}_kbf2e5"), load(f"curve_f{f:g}_kbf8e5")
+    base = {x["dp"]: x["Q"] for x in rows if x["f"] == f}
+    errs = [abs((2 * stiff[dp] - base[dp]) - (2 * base[dp] - soft[dp])) for dp in stiff if dp in soft and dp in base]
+    return max(errs) if errs else float("nan")
 
 
 def rigid(rows, f=1.2):
@@ -182,7 +247,36 @@ def rigid(rows, f=1.2):
     return out
 
 
-def plot(rows, short, fits, own_rows=()):
+def own_rigid(own_rows, rows, f=1.2):
+    """The own-history 1.2 Hz curve's rigid-wall extrapolation: its heads again at
+    kappa_bf/2 from the same base (set own_f1.2_kbf2e5), Q_inf = 2 Q(4e5) - Q(2e5);
+    the law's error is not measured on this history, so the largest of the
+    after-4-Hz curve's (4e5, 8e5) checks is quoted (docs/results.md 10c)."""
+    path = WARM / f"own_f{f:g}_kbf2e5" / "points.csv"
+    if not path.exists():
+        return []
+    soft = {float(r["dp"]): float(r["mean_loop_flow"]) for r in csv.DictReader(open(path))}
+    base = {x["dp"]: x["Q"] for x in own_rows if x["f"] == f}
+    table = [(dp, soft[dp], base[dp], 2 * base[dp] - soft[dp]) for dp in sorted(base) if dp in soft]
+    if not table:
+        return []
+    out = ["", f"Rigid-wall extrapolation of the {f:g} Hz own-history curve (the same heads at kappa_bf = 2e5 from "
+               "the same base, `--set-name own_f1.2_kbf2e5 --scene-set kappa_bf=200000`):", "",
+           "| dp [dyne/cm2] | Q at 2e5 | Q at 4e5 | rigid-wall Q_inf [cm3/s] | Q_inf - Q(4e5) (share of Q_inf) |",
+           "|---|---|---|---|---|"]
+    for dp, q2, q4, qi in table:
+        share = (qi - q4) / abs(qi) if qi else float("nan")
+        out.append(f"| {dp:g} | {q2:.3f} | {q4:.3f} | {qi:.3f} | {qi - q4:+.3f} ({100 * share:.0f}%) |")
+    if len(table) >= 3:
+        k = fit(np.array([x[0] for x in table]), np.array([x[3] for x in table]))
+        out += ["", f"Fit of these rigid-wall points: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, R_p = "
+                    f"{k['rp']:.1f} +- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} "
+                    f"heads); the law's own error, from the after-4-Hz curve's 8e5 points, is up to "
+                    f"{law_error(rows, f):.3f} cm3/s."]
+    return out
+
+
+def plot(rows, short, fits, own_rows=(), settled_rows=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -199,6 +293,10 @@ def plot(rows, short, fits, own_rows=()):
         if mine:
             ax.errorbar([x["dp"] for x in mine], [x["Q"] for x in mine], yerr=[x["sd"] for x in mine], fmt="s:",
                         color=f"C{i}", mfc="none", capsize=2, label=f"{f:g} Hz, stated time, its own 20 s")
+        done = [x for x in settled_rows if x["f"] == f]
+        if done:
+            ax.errorbar([x["dp"] for x in done], [x["Q"] for x in done], yerr=[x["sd"] for x in done], fmt="D-",
+                        color=f"C{i}", mfc="white", capsize=2, label=f"{f:g} Hz, from the settled state (200 s + 40 s)")
     ax.axhline(0, color="gray", lw=0.5)
     ax.set_xlabel("pressure head dp [dyne/cm^2]")
     ax.set_ylabel("cycle-mean loop flow [cm^3/s]")
