@@ -224,6 +224,8 @@ def mechanism(width=10.0):
         amp = cyc["wall_disp_max"] - cyc["wall_disp_min"]
         cyc = dict(cyc, amp=amp)
         for a, b, q in window_means(run["t"], run["loop_flow_integral"], width, t0, i0):
+            if a >= 100 and round(a) % 50 != 0:
+                continue  # past 100 s one 10-s window in five (the base run goes to 600 s)
             lines.append(f"| `{name}` | {what} | {a:g}-{b:g} | {q:.3f} | {cycle_window(cyc, 'amp', a, b):.3f} | "
                          f"{cycle_window(cyc, 'volume_mean', a, b):.2f} | {cycle_window(cyc, 'cycle_work_end', a, b):.0f} |")
         ax[0].plot(cyc["t_end"], amp, lw=0.8, color=f"C{i}", label=name.replace("fast_loop_f4_dp0", "base"))
@@ -237,7 +239,7 @@ def mechanism(width=10.0):
     fig.tight_layout()
     fig.savefig(LONG / "mechanism.png", dpi=110)
     plt.close(fig)
-    text = ("Regenerate: `.venv/bin/python scripts/results/s11_settling.py --mechanism` (from docs/results/long/*/).\n\n"
+    text = ("Regenerate: `.venv/bin/python scripts/results/s11_settling.py --mechanism` (from docs/results/long/*/; past 100 s one 10-s window in five).\n\n"
             + "\n".join(lines) + "\n\n![mechanism](results/long/mechanism.png)\n")
     (LONG / "mechanism.md").write_text(text)
     return text
