@@ -181,10 +181,14 @@ def own(rows, short):
                        + (f"{qa:.3f} | {q - qa:+.3f}" if qa is not None else "n/a | n/a")
                        + (f" | {q5:.3f}" if q5 is not None else " | n/a"))
             out[-1] += f" | {float(r['wall_s']):.0f} ({float(r['max_load']):.1f}) |"
-        if len(sel) >= 3:
-            k = fit(np.array([float(r["dp"]) for r in sel]), np.array([float(r["mean_loop_flow"]) for r in sel]))
+        for span in (None, 20.0):
+            ss = [r for r in sel if span is None or abs(float(r["dp"])) <= span]
+            if len(ss) < 3:
+                continue
+            k = fit(np.array([float(r["dp"]) for r in ss]), np.array([float(r["mean_loop_flow"]) for r in ss]))
             fits.append(f"- {f:g} Hz, own history: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, R_p = {k['rp']:.1f} "
-                        f"+- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} heads).")
+                        f"+- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} heads, rms "
+                        f"residual {k['rms']:.3f}).")
     if own_rows:
         out += [""] + fits + own_rigid(own_rows, rows)
         (OUT / "warm_own.md").write_text("\n".join(out) + "\n")
