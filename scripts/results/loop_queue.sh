@@ -30,7 +30,7 @@ case ${1:-} in
         [[ -f $rec/state_t200.json.gz ]] || gzip -9 -c $rec/scratch/state_t200.json > $rec/state_t200.json.gz
         W="python3 scripts/results/warm_points.py --bin build/long/tubepump"
         $W --set-name settled_f4_a --base $rec/state_t200.json.gz --run 40 --window 20 --every 10 \
-            --points f=4,dp=-20 f=4,dp=10 f=4,dp=20
+            --settle 0.02 --extend 20 --max-run 80 --points f=4,dp=-20 f=4,dp=10 f=4,dp=20
         for f in 1.2 2.45; do
             python3 scripts/results/long_run.py --name paper_loop_f${f}_dp0 --scene paper_loop --set f=$f --set dp=0 \
                 --chunk 2 --t-end 20 --t-max 20 --settle loop:20:0.02 --every 10 --bin build/long/tubepump
@@ -44,7 +44,7 @@ case ${1:-} in
     d)
         W="python3 scripts/results/warm_points.py --bin build/long/tubepump"
         $W --set-name settled_f4_b --base docs/results/long/paper_loop_f4_dp0/state_t200.json.gz --run 40 \
-            --window 20 --every 10 --points f=4,dp=40 f=4,dp=60 f=4,dp=0
+            --window 20 --every 10 --settle 0.02 --extend 20 --max-run 80 --points f=4,dp=40 f=4,dp=60 f=4,dp=0
         $W --set-name own_f2.45 --base docs/results/long/paper_loop_f2.45_dp0/state_t20.json.gz \
             --points f=2.45,dp=-20 f=2.45,dp=0 f=2.45,dp=10 f=2.45,dp=20 f=2.45,dp=40 f=2.45,dp=60
         $W --set-name own_f1.2_kbf2e5 --scene-set kappa_bf=200000 \

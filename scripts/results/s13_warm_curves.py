@@ -105,9 +105,11 @@ def main():
 def settled(rows, short, f=4.0, window=20.0, tol=0.02):
     """The 4-Hz curve from the settled state: the dp = 0 run's state at 200 s
     (it passes the settle test there, docs/results/long/paper_loop_f4_dp0), each
-    head set in it and run 40 s (sets settled_f4_a, settled_f4_b); each point's
-    own settle test over its 40 s (the mean over the last 20 s against the 20 s
-    before, from the exact loop-flow integral), its mean over the last 20 s."""
+    head set in it and run 40 s, then on 20 s at a time until it passes the
+    settle test or has run 80 s (sets settled_f4_a, settled_f4_b; warm_points.py
+    --settle); each point's test over its last 40 s (the mean over the last 20 s
+    against the 20 s before, from the exact loop-flow integral), its mean over
+    the last 20 s."""
     from long_run import read_rows, settle_test
     pts = []
     for sdir in sorted(WARM.glob(f"settled_f{f:g}_*")):
@@ -125,19 +127,22 @@ def settled(rows, short, f=4.0, window=20.0, tol=0.02):
     pts.sort(key=lambda x: x["dp"])
     stated = {x["dp"]: x["Q"] for x in rows if x["f"] == f}
     out = [f"The {f:g} Hz curve from the settled state: the dp = 0 run's state at t = {pts[0]['t0']:g} s (where it passes "
-           "the settle test), each head set in it and run 40 s; Q is the mean of the cycle means over the last 20 s, "
+           "the settle test), each head set in it and run 40 s, then on by 20 s at a time until it passes the test or "
+           "has run 80 s; Q is the mean of the cycle means over the last 20 s, "
            "the settle test compares the last 20 s with the 20 s before (from the loop-flow integral; tolerance "
            f"{100 * tol:g}%), \"stated time\" is the point after 20 s at 4 Hz and 6 s at the head (above). Regenerate: "
            "`.venv/bin/python scripts/results/s13_warm_curves.py`.", "",
-           "| dp [dyne/cm2] | Q settled [cm3/s] | sd of cycle means | settle test: last 20 s vs the 20 s before | "
-           "Q at the stated time | 5-s curve | wall [s] (load) |", "|---|---|---|---|---|---|---|"]
+           "| dp [dyne/cm2] | run at the head [s] | Q settled [cm3/s] | sd of cycle means | settle test: last 20 s vs "
+           "the 20 s before | Q at the stated time (its error) | 5-s curve (its error) | wall [s] (load) |",
+           "|---|---|---|---|---|---|---|---|"]
     for x in pts:
         t = x["test"]
         verdict = (f"{t['mean_last']:.3f} vs {t['mean_prev']:.3f}: {100 * t['rel_change']:.1f}% "
                    + ("(passed)" if t["rel_change"] < tol else "(**not passed**)")) if t else "n/a"
         qs, q5 = stated.get(x["dp"]), short.get((f, x["dp"]))
-        out.append(f"| {x['dp']:g} | {x['Q']:.3f} | {x['sd']:.3f} | {verdict} | "
-                   + (f"{qs:.3f}" if qs is not None else "n/a") + " | " + (f"{q5:.3f}" if q5 is not None else "n/a")
+        out.append(f"| {x['dp']:g} | {x['t_end'] - x['t0']:.0f} | {x['Q']:.3f} | {x['sd']:.3f} | {verdict} | "
+                   + (f"{qs:.3f} ({qs - x['Q']:+.3f})" if qs is not None else "n/a") + " | "
+                   + (f"{q5:.3f} ({q5 - x['Q']:+.3f})" if q5 is not None else "n/a")
                    + f" | {x['wall']:.0f} ({x['load']:.1f}) |")
     if len(pts) >= 3:
         for span in (None, 20.0):

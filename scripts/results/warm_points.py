@@ -23,6 +23,11 @@ the 0-D pump map, docs/pumpmap.md), and the wall time with the load.
 stiffness kappa_bf for the rigid-wall check, with the dt it needs): the saved
 state carries no scene, so the run from the base state takes the new value at
 once, and the set's rows record it.
+`--settle TOL` runs each point on, `--extend` seconds at a time, until it passes
+the settle test of docs/results.md 10b (the mean over the last `--window` s
+within TOL of the `--window` s before) or has run `--max-run` s; its row then
+records where it stopped, the test's change and whether it passed (a rerun
+takes up the points that failed and have time left).
 """
 from __future__ import annotations
 
@@ -60,6 +65,11 @@ def parse():
     ap.add_argument("--scene-set", action="append", default=[], metavar="KEY=VALUE",
                     help="a scene key for every point of the set (repeatable)")
     ap.add_argument("--out", help="the set's folder instead of docs/results/long/warm/SET (a scratch sweep, a user's scene)")
+    ap.add_argument("--settle", type=float, metavar="TOL",
+                    help="run each point on, --extend s at a time, until the mean loop flow over the last --window s "
+                         "differs from the --window s before by less than TOL (relative), or --max-run s")
+    ap.add_argument("--extend", type=float, default=20.0)
+    ap.add_argument("--max-run", type=float, help="with --settle: the longest run at a point (s; default 3 x --run)")
     return ap.parse_args()
 
 
@@ -120,6 +130,13 @@ def window_stats(out, t_end, window):
     return row
 
 
+def point_test(out, window):
+    """The settle test of a point's record over its last 2 x window (long_run.settle_test)."""
+    from long_run import read_rows, settle_test
+    rows = read_rows(out / "run.csv.gz")
+    return settle_test(rows[1:], rows[0], "loop", window)
+
+
 def finished(out, t_end):
     if not (out / "status.json").exists():
         return False
@@ -136,6 +153,12 @@ def main():
     sdir.mkdir(parents=True, exist_ok=True)
     table = sdir / "points.csv"
     done = {r["name"] for r in csv.DictReader(open(table))} if table.exists() and not a.rebuild else set()
+    max_run = a.max_run or 3 * a.run
+    if a.settle and table.exists() and not a.rebuild:
+        # a point whose row failed the test goes on, unless it has run max_run already
+        for r in csv.DictReader(open(table)):
+            if r.get("settled") != "True" and float(r["t_end"]) < float(r["t_base"]) + max_run - 1e-9:
+                done.discard(r["name"])
     if a.rebuild:
         table.unlink(missing_ok=True)
     scene_json = subprocess.run([a.bin, "scene", a.scene], check=True, capture_output=True, text=True).stdout
@@ -167,22 +190,45 @@ def main():
                "--init-state", str(init), "--keep-states", "1e9"]
         for kv in a.scene_set:
             run += ["--set", kv]
+        point_end = t_end
         if not a.rebuild:
             subprocess.run(run, check=True)
+            while a.settle:
+                test = point_test(out, a.window)
+                if test and test["rel_change"] < a.settle:
+                    break
+                if point_end >= t0 + max_run - 1e-9:
+                    break
+                point_end = round(min(t0 + max_run, point_end + a.extend), 9)
+                run[run.index("--t-end") + 1] = repr(point_end)
+                print(f"{a.set_name}/{name}: not settled at t = {point_end - a.extend:g} s "
+                      f"({100 * test['rel_change']:.1f}%): on to {point_end:g} s" if test else "", flush=True)
+                subprocess.run(run, check=True)
+        elif a.settle:
+            point_end = json.load(open(out / "status.json"))["chunks"][-1]["t_end"]
         status = json.load(open(out / "status.json"))
         wall = sum(c["wall_s"] for c in status["chunks"])
         load = max(c["load"] for c in status["chunks"])
-        row = dict(name=name, f=p["f"], a=p["a"], d=p["d"], dp=p["dp"], t_base=t0, t_end=t_end)
+        row = dict(name=name, f=p["f"], a=p["a"], d=p["d"], dp=p["dp"], t_base=t0, t_end=point_end)
         if a.scene_set:
             row["scene_sets"] = " ".join(a.scene_set)
-        row.update(window_stats(out, t_end, a.window))
+        row.update(window_stats(out, point_end, a.window))
+        if a.settle:
+            test = point_test(out, a.window)
+            row.update(settle_change=test["rel_change"] if test else float("nan"),
+                       settled=bool(test and test["rel_change"] < a.settle))
         row.update(wall_s=round(wall, 1), max_load=round(load, 2))
-        new = not table.exists()
-        with open(table, "a", newline="") as fh:
+        kept = [r for r in csv.DictReader(open(table)) if r["name"] != name] if table.exists() else []
+        if kept and list(kept[0]) != list(row):
+            # rows written before with other columns (a set first run without --settle)
+            kept = [{k: r.get(k, "") for k in row} for r in kept]
+        tmp = table.with_suffix(".tmp")
+        with open(tmp, "w", newline="") as fh:  # the point's row replaces any earlier one
             w = csv.DictWriter(fh, fieldnames=list(row))
-            if new:
-                w.writeheader()
+            w.writeheader()
+            w.writerows(kept)
             w.writerow(row)
+        os.replace(tmp, table)
         print(f"{a.set_name}/{name}: mean loop flow {row['mean_loop_flow']:+.4f} cm3/s over {row['cycles']} cycles "
               f"({wall:.0f} s wall)", flush=True)
 
