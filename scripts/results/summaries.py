@@ -223,17 +223,18 @@ def loop_stated():
 
     coupled = json.loads((RES / "long" / "warm" / "coupled.json").read_text())
     off = [abs(c["Q"] - curve(c["dp"])) / abs(c["Q"]) for c in coupled.values()]
-    settled = RES / "pump_curve" / "settled_fit.json"
-    if settled.exists():
-        z = json.loads(settled.read_text())
-        return ("The sealed loop (`paper_loop`) settles only after minutes: at 4 Hz its flow follows a creep of "
-                "the wall's shape over 10-120 s and passes the settle test at 200 s (section 10b). From that "
-                f"settled state the 4-Hz curve has free flow {z['q0']:.2f} +- {z['q0_se']:.2f} cm^3/s and the "
-                f"pump's resistance R_p = {z['rp']:.1f} +- {z['rp_se']:.1f} dyne s/cm^5 (the 5-s curve from rest: "
-                f"{q5:.2f}; at the stated time of 26 s: {k['q0']:.2f} +- {k['q0_se']:.2f} and {k['rp']:.1f} +- "
-                f"{k['rp_se']:.1f}, with the points coupled to a Windkessel from that state on that curve to "
-                f"{100 * min(off):.0f}-{100 * max(off):.0f}%), and off 4 Hz the curve depends on the loop's "
-                "history by as much as its free flow (section 10c).")
+    base = json.loads((RES / "long" / "paper_loop_f4_dp0" / "status.json").read_text())
+    test = base.get("settle_test") or {}
+    if test.get("passed") and test.get("t", 0) >= 100:
+        return ("The sealed loop (`paper_loop`) settles only after minutes: at 4 Hz, dp = 0 its flow follows a "
+                "creep of the wall's shape and passes the settle test at "
+                f"{test['t']:.0f} s ({test['mean_last']:.2f} cm^3/s, {100 * (1 - test['mean_last'] / q5):.0f}% "
+                "below the 5-s answer from rest; section 10b), but a positive head set in that settled state starts a new "
+                "slow change that 80 s do not finish, so the pump curves are given at a stated time, 26 s of the "
+                f"loop's life: at 4 Hz the free flow is {k['q0']:.2f} +- {k['q0_se']:.2f} cm^3/s and the pump's "
+                f"resistance R_p = {k['rp']:.1f} +- {k['rp_se']:.1f} dyne s/cm^5, the points coupled to a "
+                f"Windkessel from that state lie on that curve to {100 * min(off):.0f}-{100 * max(off):.0f}%, and "
+                "off 4 Hz the curve depends on the loop's history by as much as its free flow (section 10c).")
     return ("The sealed loop (`paper_loop`) does not settle within minutes: its flow follows a creep of the "
             "wall's shape over 10-100 s and more (section 10b), so its pump curves are given at a stated time, "
             f"26 s of the loop's life: at 4 Hz the free flow is {k['q0']:.2f} +- {k['q0_se']:.2f} cm^3/s "
