@@ -305,7 +305,7 @@ def plot(rows, short, fits, own_rows=(), settled_rows=()):
         done = [x for x in settled_rows if x["f"] == f]
         if done:
             ax.errorbar([x["dp"] for x in done], [x["Q"] for x in done], yerr=[x["sd"] for x in done], fmt="D-",
-                        color=f"C{i}", mfc="white", capsize=2, label=f"{f:g} Hz, from the settled state (200 s + 40 s)")
+                        color=f"C{i}", mfc="white", capsize=2, label=f"{f:g} Hz, from the settled state (200 s, then 40-80 s at the head)")
     ax.axhline(0, color="gray", lw=0.5)
     ax.set_xlabel("pressure head dp [dyne/cm^2]")
     ax.set_ylabel("cycle-mean loop flow [cm^3/s]")
