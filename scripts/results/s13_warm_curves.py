@@ -95,8 +95,8 @@ def main():
     (OUT / "warm_fit.json").write_text(json.dumps(
         [dict(f=f, heads="all" if span is None else f"|dp| <= {span:g}",
               **{k: float(v) for k, v in x.items()}) for (f, span), x in fits.items()], indent=1) + "\n")
-    rl = rigid(rows)
-    ol, own_rows = own(rows, short)
+    rl, law_err = rigid(rows)
+    ol, own_rows = own(rows, short, law_err)
     sl, settled_rows = settled(rows, short)
     plot(rows, short, fits, own_rows, settled_rows)
     print("\n".join(lines + [""] + fl + [""] + rl + [""] + ol + [""] + sl))
@@ -159,7 +159,7 @@ def settled(rows, short, f=4.0, window=20.0, tol=0.02):
     return out, [dict(f=f, **x) for x in pts]
 
 
-def own(rows, short):
+def own(rows, short, law_err):
     """The 1.2 and 2.45 Hz curves from their own history: the base state is 20 s
     at that frequency from rest (dp = 0; docs/results/long/paper_loop_fF_dp0),
     not 20 s at 4 Hz; then 6 s at the point and the last 3 s, as for the curves.
@@ -195,21 +195,9 @@ def own(rows, short):
                         f"+- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} heads, rms "
                         f"residual {k['rms']:.3f}).")
     if own_rows:
-        out += [""] + fits + own_rigid(own_rows, rows)
+        out += [""] + fits + own_rigid(own_rows, law_err)
         (OUT / "warm_own.md").write_text("\n".join(out) + "\n")
     return (out if own_rows else []), own_rows
-
-
-def law_error(rows, f=1.2):
-    """The largest difference between the (2e5, 4e5) and (4e5, 8e5) extrapolations
-    of the after-4-Hz curve (the check of Q = Q_inf - c/kappa_bf)."""
-    def load(name):
-        path = WARM / name / "points.csv"
-        return {float(r["dp"]): float(r["mean_loop_flow"]) for r in csv.DictReader(open(path))} if path.exists() else {}
-    soft, stiff = load(f"curve_f{f:g}_kbf2e5"), load(f"curve_f{f:g}_kbf8e5")
-    base = {x["dp"]: x["Q"] for x in rows if x["f"] == f}
-    errs = [abs((2 * stiff[dp] - base[dp]) - (2 * base[dp] - soft[dp])) for dp in stiff if dp in soft and dp in base]
-    return max(errs) if errs else float("nan")
 
 
 def rigid(rows, f=1.2):
@@ -219,7 +207,8 @@ def rigid(rows, f=1.2):
     With Q = Q_inf - c/kappa_bf, two stiffnesses k and 2k give Q_inf = 2 Q(2k) - Q(k).
     Where the 2 kappa_bf point exists, the pair (4e5, 8e5) gives a second Q_inf; the
     two differ by the law's own error, which is quoted as the extrapolation's error
-    (at heads without the stiffest point: the largest such difference)."""
+    (at heads without the stiffest point: the largest such difference). Returns the
+    table's lines and that largest difference (None without a 2 kappa_bf point)."""
     def load(name):
         path = WARM / name / "points.csv"
         return {float(r["dp"]): r for r in csv.DictReader(open(path))} if path.exists() else {}
@@ -253,10 +242,10 @@ def rigid(rows, f=1.2):
                     f"R_p = {k['rp']:.1f} +- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} "
                     f"({k['n']} heads)."]
     (OUT / "warm_rigid.md").write_text("\n".join(out) + "\n")
-    return out
+    return out, worst
 
 
-def own_rigid(own_rows, rows, f=1.2):
+def own_rigid(own_rows, law_err, f=1.2):
     """The own-history 1.2 Hz curve's rigid-wall extrapolation: its heads again at
     kappa_bf/2 from the same base (set own_f1.2_kbf2e5), Q_inf = 2 Q(4e5) - Q(2e5);
     the law's error is not measured on this history, so the largest of the
@@ -281,7 +270,7 @@ def own_rigid(own_rows, rows, f=1.2):
         out += ["", f"Fit of these rigid-wall points: Q0 = {k['q0']:.3f} +- {k['q0_se']:.3f} cm3/s, R_p = "
                     f"{k['rp']:.1f} +- {k['rp_se']:.1f} dyne s/cm5 over dp = {k['lo']:g} to {k['hi']:g} ({k['n']} "
                     f"heads); the law's own error, from the after-4-Hz curve's 8e5 points, is up to "
-                    f"{law_error(rows, f):.3f} cm3/s."]
+                    f"{law_err if law_err is not None else float('nan'):.3f} cm3/s."]
     return out
 
 

@@ -190,10 +190,10 @@ def main():
                "--init-state", str(init), "--keep-states", "1e9"]
         for kv in a.scene_set:
             run += ["--set", kv]
-        point_end = t_end
+        point_end, test = t_end, None
         if not a.rebuild:
             subprocess.run(run, check=True)
-            while a.settle:
+            while a.settle:  # on exit, `test` is the test of the record as it ends
                 test = point_test(out, a.window)
                 if test and test["rel_change"] < a.settle:
                     break
@@ -206,6 +206,7 @@ def main():
                 subprocess.run(run, check=True)
         elif a.settle:
             point_end = json.load(open(out / "status.json"))["chunks"][-1]["t_end"]
+            test = point_test(out, a.window)
         status = json.load(open(out / "status.json"))
         wall = sum(c["wall_s"] for c in status["chunks"])
         load = max(c["load"] for c in status["chunks"])
@@ -214,7 +215,6 @@ def main():
             row["scene_sets"] = " ".join(a.scene_set)
         row.update(window_stats(out, point_end, a.window))
         if a.settle:
-            test = point_test(out, a.window)
             row.update(settle_change=test["rel_change"] if test else float("nan"),
                        settled=bool(test and test["rel_change"] < a.settle))
         row.update(wall_s=round(wall, 1), max_load=round(load, 2))
