@@ -109,6 +109,9 @@ def paper50():
         w.writerow(["t_s", "mean_flux_z20", "cycle_mean_flux_z20", "station_spread", "mean_uz"])
         w.writerows(table)
     s = d["stations"]
+    # the 4-Hz momentum-conserving twin of this run (section 4b): how little of the drift the lumen carries
+    _, u, m = [x for x in advection_twins() if x[0] == 4.0][0]
+    share = lumen_share(u, m)
     md += (f"\nAt {d['t_end']:g} s f_ave = {d['f_ave']:.3f} cm^3/s against the paper's {TABLE3[4.0]:.2f} "
            f"({g(d['ratio'])} of it; at 5 s it was {d['f5']:.2f}, so the 5 s ratios below overstate the "
            f"50 s one at 4 Hz); the five stations' means spread {f2(min(s))}-{f2(max(s))} "
@@ -117,10 +120,11 @@ def paper50():
            f"({DISC_AREA_PAPER:.2f} cm^2) is {f2(d['drift'])} cm^3/s, {round(100 * d['drift'] / d['f_ave'])} % of "
            f"f_ave, and f_ave less it, the `pumping_flow` output, is {f2(d['pumping'])} cm^3/s. But the lumen does "
            f"not carry the box's drift as a uniform flow: the momentum-conserving twin of this run drifts the "
-           f"other way (a change of the box's flux of some 5 cm^3/s) and its f_ave differs by 0.02 cm^3/s "
-           f"(the table after the 50-s runs below), so the subtraction over-corrects: if the lumen answers the "
-           f"drift as it answers that change (3% of a uniform flow at 4 Hz), f_ave is the pump's own flow to "
-           f"about 0.02 cm^3/s. The wall's "
+           f"other way (a change of the box's flux of {abs(m['uz'] - u['uz']) * BOX_SECTION_PAPER:.1f} cm^3/s) and "
+           f"its f_ave differs by {abs(m['right'] - u['right']):.2f} cm^3/s (the table after the 50-s runs below), "
+           f"so the subtraction over-corrects: if the lumen answers the drift as it answers that change "
+           f"({100 * share:.0f}% of a uniform flow at 4 Hz), f_ave is the pump's own flow to about "
+           f"{abs(share * d['drift']):.2f} cm^3/s. The wall's "
            f"enclosed volume has changed by {100 * d['volume_change']:.1f} % by {d['t_end']:g} s (leakage "
            f"through the wall, docs/validation.md). Numbers: `python3 scripts/results/summaries.py` "
            f"from docs/results/perf/paper50_run1.csv (a row every 1000 steps).\n")
@@ -243,15 +247,29 @@ def loop_stated():
             f"the same state lie on that curve to {100 * min(off):.0f}-{100 * max(off):.0f}% (section 10c).")
 
 
-def advection_sentence(t3):
-    """The two advection options of Table 3 side by side where both reached 50 s (section 4b)."""
+def advection_twins():
+    """Table 3's two advection options at each frequency where both reached 50 s:
+    (f, upwind row, momentum-conserving row) from table3_rows()."""
+    t3 = table3_rows()
     up = {x["f"]: x for x in t3 if x["adv"].startswith("upwind (")}
     mc = {x["f"]: x for x in t3 if x["adv"].startswith("momentum")}
-    both = [f for f in up if f in mc and up[f]["t"] >= 50 - 1e-6 and mc[f]["t"] >= 50 - 1e-6]
+    return [(f, up[f], mc[f]) for f in sorted(up) if f in mc and min(up[f]["t"], mc[f]["t"]) >= 50 - 1e-6]
+
+
+def lumen_share(u, m):
+    """The change of f_ave between the twins over what a uniform drift of the change
+    of mean u_z would move through the disc (nan where the drift hardly changes)."""
+    disc = (m["uz"] - u["uz"]) * DISC_AREA_PAPER
+    return (m["right"] - u["right"]) / disc if abs(disc) > 0.05 else float("nan")
+
+
+def advection_sentence():
+    """The two advection options of Table 3 side by side where both reached 50 s (section 4b)."""
+    both = advection_twins()
     if not both:
         return ""
-    rel = [abs(mc[f]["right"] / up[f]["right"] - 1) for f in both]
-    duz = [abs(mc[f]["uz"] - up[f]["uz"]) for f in both]
+    rel = [abs(m["right"] / u["right"] - 1) for _, u, m in both]
+    duz = [abs(m["uz"] - u["uz"]) for _, u, m in both]
     n = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "all six"}[len(both)]
     return (f"The momentum-conserving advection gives the same f_ave at {n} frequencies to "
             f"{100 * min(rel):.0f}-{100 * max(rel):.0f}% at 50 s, with a box drift different by up to "
@@ -305,25 +323,18 @@ BOX_SECTION_PAPER = 16.0  # cm^2, Lx Ly of `paper` (4 x 4 cm)
 def advection_pairs():
     """Table 3's two advection options side by side at 50 s (docs/results.md 4b,
     docs/drift.md): how much of a change of the box's drift reaches the lumen."""
-    t3 = read_csv(RES / "table3_paper.csv")
-    up = {num(r, "f_Hz"): r for r in t3 if r["advection"].startswith("upwind (")}
-    mc = {num(r, "f_Hz"): r for r in t3 if r["advection"].startswith("momentum")}
     md = ("| f [Hz] | f_ave upwind | f_ave momentum-conserving | change of f_ave [cm3/s] | mean u_z upwind "
           "[cm/s] | mean u_z momentum-conserving | change of the box's flux, d(mean u_z) x Lx Ly [cm3/s] | "
           "what a uniform drift would move through the disc, d(mean u_z) x disc [cm3/s] | share of it the lumen "
           "carries |\n|---|---|---|---|---|---|---|---|---|\n")
     shares = []
-    for f in sorted(up):
-        if f not in mc or num(up[f], "t_sim_s") < 50 - 1e-6 or num(mc[f], "t_sim_s") < 50 - 1e-6:
-            continue
-        qa, qb = num(up[f], "mean_flux_z20"), num(mc[f], "mean_flux_z20")
-        ua, ub = num(up[f], "mean_uz"), num(mc[f], "mean_uz")
-        disc = (ub - ua) * DISC_AREA_PAPER
-        share = (qb - qa) / disc if abs(disc) > 0.05 else float("nan")
+    for f, u, m in advection_twins():
+        share = lumen_share(u, m)
         if math.isfinite(share):
             shares.append(share)
-        md += (f"| {f:g} | {qa:.3f} | {qb:.3f} | {qb - qa:+.3f} | {ua:+.3f} | {ub:+.3f} | "
-               f"{(ub - ua) * BOX_SECTION_PAPER:+.2f} | {disc:+.3f} | "
+        duz = m["uz"] - u["uz"]
+        md += (f"| {f:g} | {u['right']:.3f} | {m['right']:.3f} | {m['right'] - u['right']:+.3f} | {u['uz']:+.3f} | "
+               f"{m['uz']:+.3f} | {duz * BOX_SECTION_PAPER:+.2f} | {duz * DISC_AREA_PAPER:+.3f} | "
                + (f"{share:+.2f}" if math.isfinite(share) else "- (no change of drift)") + " |\n")
     if shares:
         md += (f"\nBoth options at 50 s on `paper` (docs/results/table3_paper.csv; mean u_z is the time mean of "
@@ -371,7 +382,7 @@ def opening():
         f"mean was still {d['f5']:.2f} at 5 s (section 4b). Of the Table 3 runs on `paper` (upwind, the paper's "
         f"advection), {at50} reached the paper's 50 s ({fifty})"
         + (f"; the others reached {span} so far. " if len(long_) < len(up) else ". ")
-        + advection_sentence(t3) +
+        + advection_sentence() +
         f"{same} of the 6 signs are the paper's, and the three large flows (1.2, 2.45, "
         f"4 Hz) are {f2(min(ratios))}-{f2(max(ratios))} of the paper's at the times reached; "
         f"the station spread is {f2(min(x['spread'] for x in up))}-{f2(max(x['spread'] for x in up))} "
