@@ -94,7 +94,7 @@ fn steps_of_the_sealed_loop_on_two_threads_allocate_nothing() {
 /// rollback point kept for a retry and the outputs allocate nothing either.
 #[test]
 fn fmu_steps_at_h_equal_dt_and_output_reads_allocate_nothing() {
-    use tubepump::fmi::{Causality, FmiModel, Logger, Phase, Value, VarType};
+    use tubepump::fmi::{FmiModel, Logger, Phase, Value};
     use tubepump::model::{table::VARIABLES, TubePump, Var};
     let _turn = one_at_a_time();
     for name in ["fast", "fast_loop"] {
@@ -104,9 +104,7 @@ fn fmu_steps_at_h_equal_dt_and_output_reads_allocate_nothing() {
         m.set(&set, Phase::Setup, &log).unwrap();
         m.exit_initialization(&log).unwrap();
         let dt = m.effective_scene().unwrap().dt;
-        let outputs: Vec<usize> = (0..VARIABLES.len())
-            .filter(|&i| VARIABLES[i].causality == Causality::Output && VARIABLES[i].ty == VarType::Real)
-            .collect();
+        let outputs: Vec<usize> = (0..VARIABLES.len()).filter(|&i| VARIABLES[i].is_real_output()).collect();
         let mut sum = 0.0;
         let mut read = |m: &mut TubePump| {
             for &i in &outputs {

@@ -2,7 +2,6 @@
 //! the bench (`tubepump bench`) and the FMU examples time against the core.
 
 use crate::fmi::export::*;
-use crate::fmi::{Causality, VarType};
 use crate::model::table::VARIABLES;
 use fmi_sys::fmi2::*;
 use std::ffi::CString;
@@ -19,7 +18,7 @@ pub fn vr(name: &str) -> Result<u32, String> {
 /// The value references of every Real output, in the table's order (what an
 /// importer reads after each step).
 pub fn real_outputs() -> Vec<u32> {
-    VARIABLES.iter().filter(|v| v.causality == Causality::Output && v.ty == VarType::Real).map(|v| v.value_reference).collect()
+    VARIABLES.iter().filter(|v| v.is_real_output()).map(|v| v.value_reference).collect()
 }
 
 /// `Ok` for fmi2OK, else an error naming the call and the scene.

@@ -115,6 +115,11 @@ impl Variable {
         Ok(())
     }
 
+    /// Is this a Real output (what an importer reads after each step)?
+    pub fn is_real_output(&self) -> bool {
+        self.causality == Causality::Output && self.ty == VarType::Real
+    }
+
     /// May this variable be set at all (by fmi2Set*)?
     pub fn is_settable(&self) -> bool {
         matches!(self.causality, Causality::Parameter | Causality::Input)

@@ -8,7 +8,6 @@
 use std::ffi::CString;
 
 use alloc_count::{count, one_at_a_time, Counting};
-use fmi2_layer::variables::{Causality, VarType};
 use fmi2_layer::{FmiModel, Logger, Phase, Value};
 use pumpmap::export::*;
 use pumpmap::model::table::{GUID, VARIABLES};
@@ -46,7 +45,7 @@ fn map_path() -> String {
 }
 
 fn real_outputs() -> Vec<usize> {
-    (0..VARIABLES.len()).filter(|&i| VARIABLES[i].causality == Causality::Output && VARIABLES[i].ty == VarType::Real).collect()
+    (0..VARIABLES.len()).filter(|&i| VARIABLES[i].is_real_output()).collect()
 }
 
 // substeps of 1/256 cycle, whole phases inside a step and at its end, the

@@ -8,7 +8,6 @@
 use std::ffi::CString;
 
 use alloc_count::{count, one_at_a_time, Counting};
-use fmi2_layer::variables::{Causality, VarType};
 use fmi2_layer::{FmiModel, Logger, Phase, Value};
 use windkessel::export::*;
 use windkessel::model::table::{GUID, VARIABLES};
@@ -22,7 +21,7 @@ fn vr(var: Var) -> u32 {
 }
 
 fn real_outputs() -> Vec<usize> {
-    (0..VARIABLES.len()).filter(|&i| VARIABLES[i].causality == Causality::Output && VARIABLES[i].ty == VarType::Real).collect()
+    (0..VARIABLES.len()).filter(|&i| VARIABLES[i].is_real_output()).collect()
 }
 
 /// The beds of the cases: (C, R, C_v, source_scale); the second has a venous
