@@ -39,7 +39,7 @@ def long_job(name, scene, sets, t_end, chunk=5.0, every=100):
     cmd = [sys.executable, str(ROOT / "scripts" / "results" / "long_run.py"), "--name", name, "--scene", scene,
            *NEW, *[a for s in sets for a in ("--set", s)], "--chunk", repr(chunk), "--t-end", repr(t_end),
            "--every", str(every), "--threads", "1", "--bin", str(BIN)]
-    return dict(kind="long", name=name, cmd=cmd)
+    return dict(kind="long", name=name, cmd=cmd, t_end=t_end)
 
 
 def graft_job(refine, dp, beats=6.0):
@@ -104,6 +104,13 @@ def done(job):
         return (graft_ladder.OUT / f"{job['key']}.json").exists()
     if job["kind"] == "cmd":
         return all(f.exists() for f in job["files"])
+    # a long run whose thin copy in docs/ already reaches t_end is done even
+    # where records/ (its full record and last state) is absent, as on a
+    # fresh clone: re-running it from rest would only repeat it
+    status = ROOT / "docs" / "results" / "long" / job["name"] / "status.json"
+    if status.exists():
+        chunks = json.loads(status.read_text()).get("chunks", [])
+        return bool(chunks) and chunks[-1]["t_end"] >= job["t_end"] - 1e-9
     return False
 
 
