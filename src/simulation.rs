@@ -2,7 +2,10 @@
 //! stability guard is the measurements' (`diagnostics/measure.rs`); each part
 //! of the simulation is built by its own module from the scene.
 
-use crate::delta::{compute_stencils_parallel, interpolate_velocity_parallel, Spreader, Stencil};
+use crate::delta::{
+    compute_stencils_parallel, interpolate_velocity_parallel, predict_half_step_parallel, PredictorOut, Spreader, Stencil,
+    SumOrder,
+};
 use crate::diagnostics::{energy_rates, pump_power, EnergyDiagnostics, EnergyInputs, EnergyTotals, Measures, StepView};
 use crate::fluid::solver::FluidSolver;
 use crate::fluid::ForceDensity;
@@ -209,12 +212,12 @@ impl Simulation {
         let mut laps = Laps::start();
         let midpoint = self.scene.time_scheme == TimeScheme::Midpoint;
         if midpoint {
-            // X^{n+1/2} = X^n + (dt/2) U(u^n, X^n), and the forces there at t^{n+1/2}
-            compute_stencils_parallel(&self.grid, &self.structure.points, &mut self.stencils, self.threads);
-            interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
-            for ((h, x), v) in self.half_points.iter_mut().zip(&self.structure.points).zip(&self.velocity_at_points) {
-                *h = std::array::from_fn(|q| x[q] + 0.5 * dt * v[q]);
-            }
+            // X^{n+1/2} = X^n + (dt/2) U(u^n, X^n), its stencils and U(u^n,
+            // X^{n+1/2}), half of the velocity that moves the points, in one
+            // pass over the points; the forces there at t^{n+1/2} below
+            self.stencils.resize(self.structure.len(), Stencil::default());
+            let out = PredictorOut { stencils: &mut self.stencils, half: &mut self.half_points, start: &mut self.velocity_start };
+            predict_half_step_parallel(&self.grid, &self.structure.points, dt, &self.u, out, self.threads);
             laps.lap(&mut self.stage_times, Stage::Move);
         }
         let phase = if midpoint { self.phase + 0.5 * self.forcing.frequency * dt } else { self.phase };
@@ -222,11 +225,22 @@ impl Simulation {
         if let Some(p) = &self.pumping {
             p.update_targets(phase, self.forcing.amplitude, self.forcing.duty, &mut self.structure);
         }
-        // (2) forces F^n from X^n, and the delta stencils at X^n (midpoint: at
-        // X^{n+1/2}): both only read the points, so with threads the two run side by side
+        // (2) forces F^n from X^n, and the delta stencils at X^n (midpoint: the
+        // forces at X^{n+1/2}, whose stencils the predictor made): both only
+        // read the points, so with threads the two run side by side
         let points = if midpoint { &self.half_points } else { &self.structure.points };
         let (structure, force, stencils, grid) = (&self.structure, &mut self.force, &mut self.stencils, &self.grid);
-        if self.threads > 1 {
+        if midpoint {
+            if self.threads > 1 {
+                let chunk = points.len().div_ceil(self.force_shares.len()).max(1);
+                force
+                    .par_chunks_mut(chunk)
+                    .zip(self.force_shares.par_iter())
+                    .for_each(|(force, share)| structure.compute_forces_share(points, force, share));
+            } else {
+                structure.compute_forces(points, force);
+            }
+        } else if self.threads > 1 {
             // each thread the forces and stencils of its share of the points
             // (the forces bit-identical to the whole structure's)
             stencils.resize(structure.len(), Stencil::default());
@@ -242,10 +256,6 @@ impl Simulation {
         } else {
             structure.compute_forces(points, force);
             compute_stencils_parallel(grid, points, stencils, 1);
-        }
-        if midpoint {
-            // U(u^n, X^{n+1/2}), half of the velocity that moves the points
-            interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_start, self.threads);
         }
         laps.lap(&mut self.stage_times, Stage::Forces);
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)
@@ -268,7 +278,8 @@ impl Simulation {
         laps = Laps::start();
         // (5) X^{n+1} = X^n + dt U(u^{n+1}, X^n); the pumping power uses the same U
         // (midpoint: U((u^n + u^{n+1})/2, X^{n+1/2}))
-        interpolate_velocity_parallel(&self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
+        let order = if midpoint { SumOrder::Split } else { SumOrder::Paper };
+        interpolate_velocity_parallel(order, &self.grid, &self.stencils, &self.u, &mut self.velocity_at_points, self.threads);
         if midpoint {
             for (v, a) in self.velocity_at_points.iter_mut().zip(&self.velocity_start) {
                 *v = std::array::from_fn(|q| 0.5 * (v[q] + a[q]));
@@ -294,6 +305,7 @@ impl Simulation {
         if !self.tracers.is_empty() {
             compute_stencils_parallel(&self.grid, &self.tracers, &mut self.tracer_stencils, self.threads);
             interpolate_velocity_parallel(
+                SumOrder::Paper,
                 &self.grid,
                 &self.tracer_stencils,
                 &self.u,

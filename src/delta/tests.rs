@@ -65,7 +65,7 @@ fn spread_and_interpolate_are_adjoint() {
         assert!(!holds || !outside, "line {l} holds force outside its mark {span:?}");
     }
     let mut uk = vec![[0.0; 3]; 50];
-    interpolate_velocity(&grid, &st, &u, &mut uk);
+    interpolate_velocity(SumOrder::Paper, &grid, &st, &u, &mut uk);
     let lhs: f64 = (0..3).map(|c| f[c].iter().zip(&u[c]).map(|(a, b)| a * b).sum::<f64>()).sum::<f64>() * grid.cell_volume();
     let rhs: f64 = (0..50).map(|k| (0..3).map(|c| force[k][c] * uk[k][c]).sum::<f64>() * weight[k]).sum();
     assert!((lhs - rhs).abs() <= 1e-13 * lhs.abs().max(1.0), "{lhs} vs {rhs}");
@@ -99,6 +99,14 @@ fn the_vector_kernels_are_the_portable_ones_bit_for_bit() {
     for s in &st {
         let (got, want) = (interpolate_one(grid.ny, grid.nz, s, &u), interpolate_one_portable(grid.ny, grid.nz, s, &u));
         assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{s:?}");
+        // the midpoint step's order of sums: its AVX form the portable one's
+        // bits, and the paper's sums to rounding
+        let (split, split_portable) =
+            (interpolate_split(grid.ny, grid.nz, s, &u), interpolate_split_portable(grid.ny, grid.nz, s, &u));
+        assert_eq!(split.map(f64::to_bits), split_portable.map(f64::to_bits), "{s:?}");
+        for q in 0..3 {
+            assert!((split[q] - want[q]).abs() <= 1e-15, "{s:?}: {} vs {}", split[q], want[q]);
+        }
     }
     let force: Vec<[f64; 3]> = (0..np).map(|_| [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]).collect();
     let weight: Vec<f64> = (0..np).map(|_| 0.01 + rnd() * 0.02).collect();
@@ -287,5 +295,45 @@ fn threads_take_runs_of_x_planes_with_equal_shares_of_the_rows() {
             "{threads} threads: runs {:?} hold {share:?} rows, {even} each would be even (one plane holds up to {most})",
             sp.cuts
         );
+    }
+}
+
+/// The midpoint step's predictor (`predict_half_step`) against its
+/// definition: the stencil at X^n, U(u^n, X^n), X^{n+1/2} = X^n + (dt/2) U, the
+/// stencil there and U(u^n, X^{n+1/2}), point by point; split over threads,
+/// the same bits.
+#[test]
+fn predictor_takes_the_half_step() {
+    let grid = Grid::new(8, 8, 16, 0.25);
+    let mut seed = 4242u64;
+    let mut rnd = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let np = 600;
+    let points: Vec<[f64; 3]> = (0..np).map(|_| [rnd() * grid.lx, rnd() * grid.ly, rnd() * grid.lz]).collect();
+    let u: [Vec<f64>; 3] = std::array::from_fn(|_| (0..grid.len()).map(|_| 4.0 * (rnd() - 0.5)).collect());
+    let dt = 0.01;
+    let mut want_half = vec![[0.0; 3]; np];
+    let mut want_start = vec![[0.0; 3]; np];
+    let mut want_stencils = Vec::new();
+    for (k, x) in points.iter().enumerate() {
+        let v = interpolate_split_portable(grid.ny, grid.nz, &Stencil::at(&grid, x), &u);
+        want_half[k] = [x[0] + 0.5 * dt * v[0], x[1] + 0.5 * dt * v[1], x[2] + 0.5 * dt * v[2]];
+        let s = Stencil::at(&grid, &want_half[k]);
+        want_start[k] = interpolate_split_portable(grid.ny, grid.nz, &s, &u);
+        want_stencils.push(s);
+    }
+    // the half step moves the points (by up to 0.01 cm, h/25), so X^n's
+    // stencil would not pass for X^{n+1/2}'s
+    assert!(points.iter().zip(&want_half).all(|(x, h)| x != h));
+    for threads in [1, 2] {
+        let mut stencils = vec![Stencil::default(); np];
+        let (mut half, mut start) = (vec![[0.0; 3]; np], vec![[0.0; 3]; np]);
+        let out = PredictorOut { stencils: &mut stencils, half: &mut half, start: &mut start };
+        predict_half_step_parallel(&grid, &points, dt, &u, out, threads);
+        assert_eq!(stencils, want_stencils, "threads {threads}");
+        assert_eq!(half, want_half, "threads {threads}");
+        assert_eq!(start, want_start, "threads {threads}");
     }
 }
