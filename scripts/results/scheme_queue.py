@@ -90,6 +90,10 @@ def jobs():
     out += rungs("midpoint", 0.01, (1.5,), False)
     out += [long_job("paper_loop_f4_dp0_midpoint_mu0.04", "paper_loop", ["mu=0.04", "dp=0"], 30.0)]
     out += rungs("midpoint", 0.01, (0.75, 1.0, 1.25), True)
+    # the dt/2 twins left: the paper scheme's cheap ones, then the new
+    # scheme's at water's mu on the finest grid, before the paper scheme's dear ones
+    out += rungs("paper", 0.16, (0.75, 1.0, 1.25), True) + rungs("paper", 0.16, (1.5,), False)
+    out += rungs("paper", 0.01, (0.75, 1.0), True) + rungs("midpoint", 0.01, (1.5,), True)
     seen = {j["name"] for j in out}
     out += [dict(kind="ladder", name=k, point=p) for k, p in ladder.items() if k not in seen and not scheme_ladder.borrowed(k)]
     return out
