@@ -89,6 +89,24 @@ fn steps_of_the_sealed_loop_on_two_threads_allocate_nothing() {
     assert!(sim.diagnostics().sealed_loop.as_ref().unwrap().plane_flux_deviation.is_finite());
 }
 
+#[test]
+fn steps_of_the_second_order_scheme_allocate_nothing() {
+    let _turn = one_at_a_time();
+    // the midpoint step's predictor, its Adams-Bashforth history (the first
+    // step, Euler, fills it) and the skew-symmetric kernel, with the energy
+    // budget's spare field, on one and two threads
+    for threads in [1, 2] {
+        let mut scene = Scene::fast_loop();
+        scene.threads = threads;
+        for (key, value) in [("time_scheme", "midpoint"), ("advection", "skew_symmetric"), ("energy_budget", "true")] {
+            scene.set(key, value).unwrap();
+        }
+        let mut sim = Simulation::new(scene).unwrap();
+        let (n, counts) = fewest_allocations_in_steps_on_a_pool(&mut sim, 5);
+        assert_eq!(n, 0, "fast_loop, midpoint, {threads} thread(s): {counts:?} allocations in 5 steps");
+    }
+}
+
 /// fmi2DoStep at H = dt (one substep a call, the shortest communication step)
 /// and reading every Real output after it, on the model behind the C ABI: the
 /// rollback point kept for a retry and the outputs allocate nothing either.
