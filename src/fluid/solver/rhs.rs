@@ -23,15 +23,52 @@ fn rhs_line(rho_dt: f64, rho: f64, u: &[f64], a: &[f64], r: &mut [f64], want_sum
     if !want_sum {
         return 0.0;
     }
+    line_sum(a)
+}
+}
+
+avx2_dispatch! {
+/// The midpoint step's line in one pass: Adams-Bashforth's combination
+/// c1 A(u^n) - c0 A(u^{n-1}) (`prev` leaves with A(u^n)), less Crank-Nicolson's
+/// explicit half (mu/(2 rho)) L u^n, into `a`, and r = rho u/dt - rho a: the
+/// operations of `adams_bashforth`, the Laplacian's subtraction and
+/// `rhs_line` in their order, so the same bits (the step's CSVs compare
+/// equal), in one loop instead of three.
+fn midpoint_rhs_line(k: MidpointCoefficients, u: &[f64], a: &mut [f64], prev: &mut [f64], lap: &[f64], r: &mut [f64]) {
+    let n = r.len();
+    let (u, a, prev, lap) = (&u[..n], &mut a[..n], &mut prev[..n], &lap[..n]);
+    for q in 0..n {
+        let now = a[q];
+        let combined = k.c1 * now - k.c0 * prev[q];
+        prev[q] = now;
+        let explicit = combined - k.nu_half * lap[q];
+        a[q] = explicit;
+        r[q] = k.rho_dt * u[q] - k.rho * explicit;
+    }
+}
+}
+
+/// The constants of [`midpoint_rhs_line`].
+#[derive(Clone, Copy)]
+struct MidpointCoefficients {
+    c1: f64,
+    c0: f64,
+    nu_half: f64,
+    rho_dt: f64,
+    rho: f64,
+}
+
+/// The sum of a line's A in `rhs_line`'s order (four partial sums, then the tail).
+#[inline(always)]
+fn line_sum(a: &[f64]) -> f64 {
     let mut acc = [0.0f64; 4];
-    let body = n - n % 4;
+    let body = a.len() - a.len() % 4;
     for a4 in a[..body].chunks_exact(4) {
         for q in 0..4 {
             acc[q] += a4[q];
         }
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + a[body..].iter().sum::<f64>()
-}
 }
 
 /// Adams-Bashforth 2 over a line: `a` holds A(u^n) and leaves with
@@ -110,6 +147,22 @@ impl FluidSolver {
                 let ul = &u[c][at..at + nz];
                 let line = &mut lines[c][..nz];
                 let a = &mut scratch.advect[c][..nz];
+                if let (Some(history), None, true) = (&history, &used, advect) {
+                    // the midpoint step's usual case (no energy budget) in one pass
+                    // SAFETY: each z line belongs to exactly one worker
+                    let prev = unsafe { history[c].slice(at..at + nz) };
+                    let k = MidpointCoefficients { c1, c0, nu_half, rho_dt, rho };
+                    midpoint_rhs_line(k, ul, a, prev, &scratch.lap[c][..nz], line);
+                    if momentum_conserving || c == 2 {
+                        sums[c] = line_sum(a);
+                    }
+                    if let Some(span) = span.clone() {
+                        // SAFETY: each z line belongs to exactly one worker
+                        let fl = unsafe { fs[c].slice(at + span.start..at + span.end) };
+                        add_force(&mut line[span], fl);
+                    }
+                    continue;
+                }
                 if let Some(history) = &history {
                     // SAFETY: each z line belongs to exactly one worker
                     let prev = unsafe { history[c].slice(at..at + nz) };
@@ -191,5 +244,40 @@ impl FluidSolver {
                 self.spec[c][..grid.nx * grid.ny].iter_mut().for_each(|v| *v += add);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one-pass midpoint line against the three passes it replaces
+    /// (Adams-Bashforth, the Laplacian's half, `rhs_line`): the same bits,
+    /// the history left with A(u^n), on a line whose length is not a multiple
+    /// of the vector width.
+    #[test]
+    fn the_midpoint_line_is_its_three_passes_bit_for_bit() {
+        let n = 37;
+        let mut seed = 99u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let line = |rnd: &mut dyn FnMut() -> f64| (0..n).map(|_| rnd()).collect::<Vec<f64>>();
+        let (u, a0, prev0, lap) = (line(&mut rnd), line(&mut rnd), line(&mut rnd), line(&mut rnd));
+        let k = MidpointCoefficients { c1: 1.5, c0: 0.5, nu_half: 0.005, rho_dt: 1000.0, rho: 1.0 };
+        let (mut a, mut prev, mut r) = (a0.clone(), prev0.clone(), vec![0.0; n]);
+        midpoint_rhs_line(k, &u, &mut a, &mut prev, &lap, &mut r);
+        let (mut a2, mut prev2, mut r2) = (a0.clone(), prev0.clone(), vec![0.0; n]);
+        adams_bashforth(k.c1, k.c0, &mut a2, &mut prev2);
+        a2.iter_mut().zip(&lap).for_each(|(a, l)| *a -= k.nu_half * l);
+        let sum = rhs_line(k.rho_dt, k.rho, &u, &a2, &mut r2, true);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&r), bits(&r2));
+        assert_eq!(bits(&a), bits(&a2));
+        assert_eq!(prev, a0, "the history leaves with A(u^n)");
+        assert_eq!(line_sum(&a).to_bits(), sum.to_bits());
+        // and the Laplacian's half is in it: without it r differs
+        assert!(r.iter().zip(&u).zip(&a0).zip(&prev0).any(|(((r, u), a), p)| *r != k.rho_dt * u - k.rho * (k.c1 * a - k.c0 * p)));
     }
 }
