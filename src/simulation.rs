@@ -230,17 +230,7 @@ impl Simulation {
         // read the points, so with threads the two run side by side
         let points = if midpoint { &self.half_points } else { &self.structure.points };
         let (structure, force, stencils, grid) = (&self.structure, &mut self.force, &mut self.stencils, &self.grid);
-        if midpoint {
-            if self.threads > 1 {
-                let chunk = points.len().div_ceil(self.force_shares.len()).max(1);
-                force
-                    .par_chunks_mut(chunk)
-                    .zip(self.force_shares.par_iter())
-                    .for_each(|(force, share)| structure.compute_forces_share(points, force, share));
-            } else {
-                structure.compute_forces(points, force);
-            }
-        } else if self.threads > 1 {
+        if self.threads > 1 {
             // each thread the forces and stencils of its share of the points
             // (the forces bit-identical to the whole structure's)
             stencils.resize(structure.len(), Stencil::default());
@@ -248,14 +238,18 @@ impl Simulation {
             force.par_chunks_mut(chunk).zip(stencils.par_chunks_mut(chunk)).zip(self.force_shares.par_iter()).for_each(
                 |((force, stencils), share)| {
                     structure.compute_forces_share(points, force, share);
-                    for (s, x) in stencils.iter_mut().zip(&points[share.points.clone()]) {
-                        *s = Stencil::at(grid, x);
+                    if !midpoint {
+                        for (s, x) in stencils.iter_mut().zip(&points[share.points.clone()]) {
+                            *s = Stencil::at(grid, x);
+                        }
                     }
                 },
             );
         } else {
             structure.compute_forces(points, force);
-            compute_stencils_parallel(grid, points, stencils, 1);
+            if !midpoint {
+                compute_stencils_parallel(grid, points, stencils, 1);
+            }
         }
         laps.lap(&mut self.stage_times, Stage::Forces);
         // (3) spread f^n at X^n (f is zero here: the fluid step consumes it)

@@ -93,17 +93,18 @@ fn steps_of_the_sealed_loop_on_two_threads_allocate_nothing() {
 fn steps_of_the_second_order_scheme_allocate_nothing() {
     let _turn = one_at_a_time();
     // the midpoint step's predictor, its Adams-Bashforth history (the first
-    // step, Euler, fills it) and the skew-symmetric kernel, with the energy
-    // budget's spare field, on one and two threads
-    for threads in [1, 2] {
+    // step, Euler, fills it) and the skew-symmetric kernel, on one and two
+    // threads: without the energy budget (the right-hand side's one-pass
+    // line) and with it (its spare field and the kept convective term)
+    for (threads, budget) in [(1, "false"), (2, "false"), (1, "true"), (2, "true")] {
         let mut scene = Scene::fast_loop();
         scene.threads = threads;
-        for (key, value) in [("time_scheme", "midpoint"), ("advection", "skew_symmetric"), ("energy_budget", "true")] {
+        for (key, value) in [("time_scheme", "midpoint"), ("advection", "skew_symmetric"), ("energy_budget", budget)] {
             scene.set(key, value).unwrap();
         }
         let mut sim = Simulation::new(scene).unwrap();
         let (n, counts) = fewest_allocations_in_steps_on_a_pool(&mut sim, 5);
-        assert_eq!(n, 0, "fast_loop, midpoint, {threads} thread(s): {counts:?} allocations in 5 steps");
+        assert_eq!(n, 0, "fast_loop, midpoint, {threads} thread(s), energy budget {budget}: {counts:?} allocations in 5 steps");
     }
 }
 

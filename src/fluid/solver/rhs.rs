@@ -156,40 +156,35 @@ impl FluidSolver {
                     if momentum_conserving || c == 2 {
                         sums[c] = line_sum(a);
                     }
-                    if let Some(span) = span.clone() {
-                        // SAFETY: each z line belongs to exactly one worker
-                        let fl = unsafe { fs[c].slice(at + span.start..at + span.end) };
-                        add_force(&mut line[span], fl);
-                    }
-                    continue;
-                }
-                if let Some(history) = &history {
-                    // SAFETY: each z line belongs to exactly one worker
-                    let prev = unsafe { history[c].slice(at..at + nz) };
-                    adams_bashforth(c1, c0, a, prev);
-                }
-                if let Some(used) = &used {
-                    // SAFETY: as above
-                    let kept = unsafe { used[c].slice(at..at + nz) };
-                    if advect {
-                        kept.copy_from_slice(a);
-                    } else {
-                        kept.fill(0.0);
-                    }
-                }
-                if midpoint {
-                    let lap = &scratch.lap[c][..nz];
-                    if advect {
-                        a.iter_mut().zip(lap).for_each(|(a, l)| *a -= nu_half * l);
-                    } else {
-                        a.iter_mut().zip(lap).for_each(|(a, l)| *a = -nu_half * l);
-                    }
-                }
-                if advect || midpoint {
-                    // (z always: the momentum the term adds is a diagnostic)
-                    sums[c] = rhs_line(rho_dt, rho, ul, a, line, momentum_conserving || c == 2);
                 } else {
-                    line.iter_mut().zip(ul).for_each(|(r, v)| *r = rho_dt * v);
+                    if let Some(history) = &history {
+                        // SAFETY: each z line belongs to exactly one worker
+                        let prev = unsafe { history[c].slice(at..at + nz) };
+                        adams_bashforth(c1, c0, a, prev);
+                    }
+                    if let Some(used) = &used {
+                        // SAFETY: as above
+                        let kept = unsafe { used[c].slice(at..at + nz) };
+                        if advect {
+                            kept.copy_from_slice(a);
+                        } else {
+                            kept.fill(0.0);
+                        }
+                    }
+                    if midpoint {
+                        let lap = &scratch.lap[c][..nz];
+                        if advect {
+                            a.iter_mut().zip(lap).for_each(|(a, l)| *a -= nu_half * l);
+                        } else {
+                            a.iter_mut().zip(lap).for_each(|(a, l)| *a = -nu_half * l);
+                        }
+                    }
+                    if advect || midpoint {
+                        // (z always: the momentum the term adds is a diagnostic)
+                        sums[c] = rhs_line(rho_dt, rho, ul, a, line, momentum_conserving || c == 2);
+                    } else {
+                        line.iter_mut().zip(ul).for_each(|(r, v)| *r = rho_dt * v);
+                    }
                 }
                 if let Some(span) = span.clone() {
                     // SAFETY: each z line belongs to exactly one worker
