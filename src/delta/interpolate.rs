@@ -148,7 +148,7 @@ unsafe fn interpolate_one_avx2(ny: usize, nz: usize, s: &Stencil, u: &[Vec<f64>;
 /// per z lane (its results fixed to the bit since before the midpoint step
 /// existed), or the midpoint step's four chains, one per y offset of the
 /// stencil, added at the end. The two agree to rounding; the second is a
-/// fifth to a third faster, since the paper's form waits on one chain of 16 additions
+/// sixth (alone) to a third (in the step) faster, since the paper's form waits on one chain of 16 additions
 /// per component (docs/performance.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SumOrder {
